@@ -93,6 +93,30 @@ pub enum StructureError {
         /// Found length.
         found: usize,
     },
+    /// An element is not acceptable.
+    #[error("{kind} {id}: {message}")]
+    Element {
+        /// Element kind.
+        kind: &'static str,
+        /// User id.
+        id: u32,
+        /// What is wrong.
+        message: String,
+    },
+    /// A rigid link is not acceptable.
+    #[error("rigid link {id}: {message}")]
+    Link {
+        /// User id.
+        id: u32,
+        /// What is wrong.
+        message: String,
+    },
+    /// The model as a whole is not acceptable.
+    #[error("{0}")]
+    Model(String),
+    /// The constrained model can move without straining (a mechanism).
+    #[error("the model has a mechanism: {0}")]
+    Mechanism(String),
     /// A numerical decomposition failed.
     #[error("numerical failure: {0}")]
     Numerical(String),

@@ -2,7 +2,7 @@
 //! β_nL: cantilever 1.8751, 4.6941, 7.8548; free-free 4.7300, 7.8532 (Blevins, *Formulas for
 //! Natural Frequency and Mode Shape*, 1979, table 8-1).
 
-use collar_structure::fe::{BeamSection, Element, FeModel, Grid, Material};
+use collar_structure::fe::{BeamSection, Element, FeModel, Grid, MassKind, Material};
 use std::f64::consts::PI;
 
 const L: f64 = 2.0;
@@ -22,7 +22,7 @@ fn beam(n: usize, clamped: bool) -> FeModel {
     let grids = (0..=n)
         .map(|i| {
             let s = L * i as f64 / n as f64;
-            Grid { id: i as u32 + 1, position: [dir[0] * s, dir[1] * s, dir[2] * s] }
+            Grid::new(i as u32 + 1, [dir[0] * s, dir[1] * s, dir[2] * s])
         })
         .collect();
     let elements = (0..n)
@@ -32,10 +32,12 @@ fn beam(n: usize, clamped: bool) -> FeModel {
             material: MAT,
             section: SEC,
             orientation: [-0.8, 0.6, 0.0],
+            offsets: [[0.0; 3]; 2],
+            mass: MassKind::Consistent,
         })
         .collect();
     let constraints = if clamped { (0..6).map(|c| (0, c)).collect() } else { vec![] };
-    FeModel { grids, elements, constraints }
+    FeModel { grids, elements, constraints, ..Default::default() }
 }
 
 fn frequencies(m: &FeModel) -> Vec<f64> {
@@ -160,7 +162,7 @@ fn thick_simply_supported_timoshenko_beam_converges_to_the_exact_frequencies() {
         x.sqrt()
     };
     let model = |n: usize| {
-        let grids = (0..=n).map(|i| Grid { id: i as u32 + 1, position: [l * i as f64 / n as f64, 0.0, 0.0] }).collect();
+        let grids = (0..=n).map(|i| Grid::new(i as u32 + 1, [l * i as f64 / n as f64, 0.0, 0.0])).collect();
         let elements = (0..n)
             .map(|i| Element::Beam {
                 id: i as u32 + 1,
@@ -168,13 +170,15 @@ fn thick_simply_supported_timoshenko_beam_converges_to_the_exact_frequencies() {
                 material: MAT,
                 section: sec,
                 orientation: [0.0, 1.0, 0.0],
+                offsets: [[0.0; 3]; 2],
+                mass: MassKind::Consistent,
             })
             .collect();
         // Pinned in the xz plane at both ends (w = 0), with axial, lateral and torsion held at one end
         // so that only the bending of interest remains free; v held everywhere.
         let mut constraints = vec![(0, 0), (0, 2), (0, 3), (n, 2)];
         constraints.extend((0..=n).flat_map(|g| [(g, 1), (g, 5)]));
-        FeModel { grids, elements, constraints }
+        FeModel { grids, elements, constraints, ..Default::default() }
     };
     let bending_xz = |m: &FeModel, target: f64| closest(&frequencies(m), target);
     let mut prev = f64::INFINITY;

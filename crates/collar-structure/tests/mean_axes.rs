@@ -2,7 +2,7 @@
 
 use collar_structure::GeneralizedModel;
 use collar_structure::fe::rigid::{mass_properties, rigid_body_modes};
-use collar_structure::fe::{BeamSection, Element, FeModel, Grid, Material};
+use collar_structure::fe::{BeamSection, Element, FeModel, Grid, MassKind, Material};
 use collar_structure::mean_axes::mean_axes;
 use faer::Mat;
 
@@ -25,14 +25,22 @@ fn aircraft() -> FeModel {
     let mut grids = Vec::new();
     let mut elements = Vec::new();
     let add = |grids: &mut Vec<Grid>, p: [f64; 3]| {
-        grids.push(Grid { id: grids.len() as u32 + 1, position: p });
+        grids.push(Grid::new(grids.len() as u32 + 1, p));
         grids.len() - 1
     };
     let fus: Vec<usize> = (0..=10).map(|i| add(&mut grids, [i as f64, 0.0, 0.0])).collect();
     let mut id = 0;
     let mut beam = |elements: &mut Vec<Element>, a: usize, b: usize, s: BeamSection, v: [f64; 3]| {
         id += 1;
-        elements.push(Element::Beam { id, grids: [a, b], material: AL, section: s, orientation: v });
+        elements.push(Element::Beam {
+            id,
+            grids: [a, b],
+            material: AL,
+            section: s,
+            orientation: v,
+            offsets: [[0.0; 3]; 2],
+            mass: MassKind::Consistent,
+        });
     };
     for w in fus.windows(2) {
         beam(&mut elements, w[0], w[1], section(2.0), [0.0, 1.0, 0.0]);
@@ -50,9 +58,15 @@ fn aircraft() -> FeModel {
     }
     let engines = [11 + 2, 11 + 8 + 2]; // third wing grid on each side
     for (k, g) in engines.iter().enumerate() {
-        elements.push(Element::Mass { id: 100 + k as u32, grid: *g, mass: 800.0, inertia: [50.0, 80.0, 80.0] });
+        elements.push(Element::Mass {
+            id: 100 + k as u32,
+            grid: *g,
+            mass: 800.0,
+            offset: [0.0; 3],
+            inertia: [[50.0, 0.0, 0.0], [0.0, 80.0, 0.0], [0.0, 0.0, 80.0]],
+        });
     }
-    FeModel { grids, elements, constraints: vec![] }
+    FeModel { grids, elements, ..Default::default() }
 }
 
 fn frequencies(m: &GeneralizedModel) -> Vec<f64> {
@@ -84,8 +98,8 @@ fn mean_axes_decouple_rigid_and_elastic_motion_and_keep_the_free_free_frequencie
         }
     });
     let a = free.assemble().unwrap();
-    let m_att = phi.transpose() * &a.mass * &phi;
-    let k_att = phi.transpose() * &a.stiffness * &phi;
+    let m_att = phi.transpose() * a.mass.to_dense() * &phi;
+    let k_att = phi.transpose() * a.stiffness.to_dense() * &phi;
     let sym = |x: &Mat<f64>| Mat::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)]));
     let attached = GeneralizedModel::new(vec![], sym(&m_att), Mat::zeros(n, n), sym(&k_att)).unwrap();
     // The attached basis couples rigid and elastic motion through the mass.

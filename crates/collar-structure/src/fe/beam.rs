@@ -9,8 +9,12 @@
 //! z = x × v / |x × v|, y = z × x. Bending in the local xy plane uses I_z (DOFs v, θz), in the
 //! local xz plane I_y (DOFs w, θy, with θy = −dw/dx); torsion G J; the mass includes the
 //! non-structural mass per length and the polar inertia ρ (I_y + I_z) for torsion.
+//!
+//! End offsets w_A, w_B (Nastran's WA, WB) join each grid rigidly to the beam's end:
+//! u_end = u_grid + θ_grid × w, θ_end = θ_grid; the beam axis runs between the offset ends.
+//! Lumped mass puts half the translational mass and half the torsional inertia at each end.
 
-use super::{BeamSection, Material};
+use super::{BeamSection, MassKind, Material};
 use faer::Mat;
 use glam::DVec3;
 
@@ -82,15 +86,53 @@ pub fn local_matrices(length: f64, mat: &Material, sec: &BeamSection) -> (Mat<f6
     (k, m)
 }
 
-/// Stiffness and mass in the basic axes for a beam from `a` to `b`.
-pub fn global_matrices(
+/// Lumped local mass: half the translational mass and half the torsional inertia at each end.
+pub fn lumped_local_mass(length: f64, mat: &Material, sec: &BeamSection) -> Mat<f64> {
+    let half = 0.5 * (mat.density * sec.area + sec.nonstructural_mass) * length;
+    let torsion = 0.5 * mat.density * (sec.iy + sec.iz) * length;
+    Mat::from_fn(12, 12, |i, j| match (i == j, i % 6) {
+        (true, 0..=2) => half,
+        (true, 3) => torsion,
+        _ => 0.0,
+    })
+}
+
+/// The 12 × 12 map from grid DOFs to beam-end DOFs for end offsets w_A, w_B (basic axes):
+/// u_end = u_grid − [w]× θ_grid.
+pub fn offset_transform(offsets: [[f64; 3]; 2]) -> Mat<f64> {
+    let mut s = Mat::<f64>::identity(12, 12);
+    for (end, w) in offsets.iter().enumerate() {
+        let o = 6 * end;
+        // −[w]× = [[0, w_z, −w_y], [−w_z, 0, w_x], [w_y, −w_x, 0]]
+        let skew = [[0.0, w[2], -w[1]], [-w[2], 0.0, w[0]], [w[1], -w[0], 0.0]];
+        for i in 0..3 {
+            for j in 0..3 {
+                s[(o + i, o + 3 + j)] = skew[i][j];
+            }
+        }
+    }
+    s
+}
+
+/// Local stiffness, local mass and the grid-to-local map.
+type LocalMatrices = (Mat<f64>, Mat<f64>, Mat<f64>);
+
+/// Local stiffness, local mass and the 12 × 12 map T from the grids' basic-axes DOFs to the beam's
+/// local end DOFs (offsets included).
+fn local_and_transform(
     a: [f64; 3],
     b: [f64; 3],
     orientation: [f64; 3],
+    offsets: [[f64; 3]; 2],
     mat: &Material,
     sec: &BeamSection,
-) -> Result<(Mat<f64>, Mat<f64>), String> {
-    let (a, b, v) = (DVec3::from(a), DVec3::from(b), DVec3::from(orientation));
+    mass: MassKind,
+) -> Result<LocalMatrices, String> {
+    if offsets.iter().flatten().any(|w| !w.is_finite()) {
+        return Err(format!("offsets {offsets:?} are not finite"));
+    }
+    let (a, b) = (DVec3::from(a) + DVec3::from(offsets[0]), DVec3::from(b) + DVec3::from(offsets[1]));
+    let v = DVec3::from(orientation);
     let d = b - a;
     let l = d.length();
     if !(l.is_finite() && l > 0.0) {
@@ -127,10 +169,41 @@ pub fn global_matrices(
     {
         return Err("density and non-structural mass must be finite and ≥ 0".into());
     }
-    let (kl, ml) = local_matrices(l, mat, sec);
+    let (kl, mut ml) = local_matrices(l, mat, sec);
+    if mass == MassKind::Lumped {
+        ml = lumped_local_mass(l, mat, sec);
+    }
     // T = diag(λ, λ, λ, λ) with the rows of λ the local axes: local = λ · basic.
     let lam = [x, y, z];
     let t = Mat::from_fn(12, 12, |i, j| if i / 3 == j / 3 { lam[i % 3][j % 3] } else { 0.0 });
+    let t = if offsets.iter().flatten().any(|w| *w != 0.0) { t * offset_transform(offsets) } else { t };
+    Ok((kl, ml, t))
+}
+
+/// Local stiffness and the map from the grids' basic-axes DOFs to the local end DOFs.
+pub fn local_stiffness_and_transform(
+    a: [f64; 3],
+    b: [f64; 3],
+    orientation: [f64; 3],
+    offsets: [[f64; 3]; 2],
+    mat: &Material,
+    sec: &BeamSection,
+) -> Result<(Mat<f64>, Mat<f64>), String> {
+    let (k, _, t) = local_and_transform(a, b, orientation, offsets, mat, sec, MassKind::Consistent)?;
+    Ok((k, t))
+}
+
+/// Stiffness and mass in the basic axes for a beam from grid `a` to grid `b` with end offsets.
+pub fn global_matrices(
+    a: [f64; 3],
+    b: [f64; 3],
+    orientation: [f64; 3],
+    offsets: [[f64; 3]; 2],
+    mat: &Material,
+    sec: &BeamSection,
+    mass: MassKind,
+) -> Result<(Mat<f64>, Mat<f64>), String> {
+    let (kl, ml, t) = local_and_transform(a, b, orientation, offsets, mat, sec, mass)?;
     let tt = t.transpose();
     Ok((tt * &kl * &t, tt * &ml * &t))
 }

@@ -7,12 +7,12 @@ use faer::Mat;
 use glam::DVec3;
 
 /// The six rigid-body modes about `reference` over all 6 × grids DOFs (translations x, y, z, then
-/// rotations about x, y, z): for a grid at r, translation e_i gives u = e_i; rotation e_i gives
-/// u = e_i × (r − r₀), θ = e_i.
+/// rotations about x, y, z of the basic axes): for a grid at r, translation e_i gives u = e_i;
+/// rotation e_i gives u = e_i × (r − r₀), θ = e_i; components in each grid's frame.
 pub fn rigid_body_modes(model: &FeModel, reference: [f64; 3]) -> Mat<f64> {
     let r0 = DVec3::from(reference);
     let n = 6 * model.grids.len();
-    Mat::from_fn(n, 6, |dof, mode| {
+    let basic = Mat::from_fn(n, 6, |dof, mode| {
         let (g, c) = (dof / 6, dof % 6);
         let r = DVec3::from(model.grids[g].position) - r0;
         if mode < 3 {
@@ -20,6 +20,13 @@ pub fn rigid_body_modes(model: &FeModel, reference: [f64; 3]) -> Mat<f64> {
         } else {
             let axis = [DVec3::X, DVec3::Y, DVec3::Z][mode - 3];
             if c < 3 { axis.cross(r)[c] } else { f64::from(u8::from(c - 3 == mode - 3)) }
+        }
+    });
+    Mat::from_fn(n, 6, |dof, mode| {
+        let (g, c) = (dof / 6, dof % 6);
+        match model.grids[g].frame {
+            Some(l) => (0..3).map(|k| l[c % 3][k] * basic[(6 * g + 3 * (c / 3) + k, mode)]).sum(),
+            None => basic[(dof, mode)],
         }
     })
 }
@@ -43,10 +50,9 @@ pub struct MassProperties {
 /// The grid-point weight generator: M_RR = Φ_Rᵀ M Φ_R about `reference`, from the full
 /// (unconstrained) mass matrix.
 pub fn mass_properties(model: &FeModel, reference: [f64; 3]) -> Result<MassProperties, StructureError> {
-    let free = FeModel { constraints: vec![], ..model.clone() };
-    let a = free.assemble()?;
+    let global = model.assemble_global()?;
     let phi = rigid_body_modes(model, reference);
-    let mrr = phi.transpose() * &a.mass * &phi;
+    let mrr = phi.transpose() * super::assembly::multiply(&global.mass, phi.as_ref());
     let mass = mrr[(0, 0)];
     if !(mass.is_finite() && mass > 0.0) {
         return Err(StructureError::Numerical(format!("the model's total mass is {mass}")));
@@ -81,13 +87,19 @@ mod tests {
     fn weight_generator_reproduces_point_masses() {
         let pts = [([1.0, 0.0, 0.0], 2.0), ([0.0, 2.0, 0.0], 3.0), ([0.0, 0.0, -1.0], 5.0)];
         let model = FeModel {
-            grids: pts.iter().enumerate().map(|(i, (p, _))| Grid { id: i as u32 + 1, position: *p }).collect(),
+            grids: pts.iter().enumerate().map(|(i, (p, _))| Grid::new(i as u32 + 1, *p)).collect(),
             elements: pts
                 .iter()
                 .enumerate()
-                .map(|(i, (_, m))| Element::Mass { id: i as u32 + 1, grid: i, mass: *m, inertia: [0.0; 3] })
+                .map(|(i, (_, m))| Element::Mass {
+                    id: i as u32 + 1,
+                    grid: i,
+                    mass: *m,
+                    offset: [0.0; 3],
+                    inertia: [[0.0; 3]; 3],
+                })
                 .collect(),
-            constraints: vec![],
+            ..Default::default()
         };
         let mp = mass_properties(&model, [0.0; 3]).unwrap();
         assert!((mp.mass - 10.0).abs() < 1e-12);
