@@ -94,7 +94,7 @@ fn report_case_errors(path: &Path, source: &str, errors: &[CaseError]) {
     eprintln!("{report:?}");
 }
 
-fn load(path: &Path) -> Result<case::Case, ExitCode> {
+fn load(path: &Path) -> Result<case::Loaded, ExitCode> {
     case::load(path).map_err(|f| {
         match f {
             LoadFailure::Io(p, e) => eprintln!("error: cannot read the case file {}: {e}", p.display()),
@@ -114,7 +114,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Check { case } => match load(&case) {
-            Ok(c) => {
+            Ok(case::Loaded::Flutter(c)) => {
                 println!(
                     "{}: ok ({} coordinates, {} aerodynamics, flutter by {})",
                     case.display(),
@@ -124,16 +124,37 @@ fn main() -> ExitCode {
                 );
                 ExitCode::SUCCESS
             }
+            Ok(case::Loaded::Modes(c)) => {
+                println!(
+                    "{}: ok (finite-element model, {} grids, {} elements, {} modes)",
+                    case.display(),
+                    c.structure.model.grids.len(),
+                    c.structure.model.elements.len(),
+                    c.structure.solution.modes.eigenvalues.len()
+                );
+                ExitCode::SUCCESS
+            }
             Err(code) => code,
         },
         Command::Run { case, out } => {
-            let c = match load(&case) {
+            let loaded = match load(&case) {
                 Ok(c) => c,
                 Err(code) => return code,
             };
             let out = out.unwrap_or_else(|| {
                 Path::new("results").join(case.file_stem().map_or("case".into(), |s| s.to_string_lossy().into_owned()))
             });
+            let c = match loaded {
+                case::Loaded::Flutter(c) => c,
+                case::Loaded::Modes(m) => {
+                    if let Err(e) = run::write_modes(&m, &out) {
+                        eprintln!("error: cannot write results to {}: {e}", out.display());
+                        return ExitCode::from(3);
+                    }
+                    print_modes(&m, &out);
+                    return ExitCode::SUCCESS;
+                }
+            };
             let results = match run::run_flutter(&c) {
                 Ok(r) => r,
                 Err(e) => {
@@ -149,6 +170,16 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
     }
+}
+
+fn print_modes(c: &case::ModesCase, out: &Path) {
+    let title = if c.title.is_empty() { c.path.display().to_string() } else { c.title.clone() };
+    println!("{title}");
+    let s = &c.structure.solution;
+    for (i, f) in s.modes.frequencies_hz().iter().enumerate() {
+        println!("  mode {:>3}: {f:>12.4} Hz", i + 1);
+    }
+    println!("  results: {}/ (summary.json, frequencies.csv, modes.vtk, modal-model.json)", out.display());
 }
 
 fn print_headline(c: &case::Case, r: &output::summary::Results, out: &Path) {

@@ -82,3 +82,68 @@ pub fn write_results(case: &Case, results: &Results, out: &Path) -> std::io::Res
     }
     Ok(())
 }
+
+/// Write the results of a modes analysis into `out`: `summary.json`, `frequencies.csv`,
+/// `modes.vtk` and `modal-model.json`.
+pub fn write_modes(case: &crate::case::ModesCase, out: &Path) -> std::io::Result<()> {
+    use collar_structure::fe::{modal::ModalModel, rigid::mass_properties, vtk::modes_vtk};
+    use serde_json::json;
+    std::fs::create_dir_all(out)?;
+    let fe = &case.structure;
+    let sol = &fe.solution;
+    let f = sol.modes.frequencies_hz();
+    let mp = mass_properties(&fe.model, fe.reference_point).map_err(std::io::Error::other)?;
+    let modes: Vec<_> = f
+        .iter()
+        .enumerate()
+        .map(|(i, fi)| {
+            let fraction: Vec<f64> = (0..6)
+                .map(|d| if sol.rigid_mass[d] > 0.0 { sol.effective_mass[i][d] / sol.rigid_mass[d] } else { 0.0 })
+                .collect();
+            json!({
+                "mode": i + 1,
+                "frequency_hz": fi,
+                "eigenvalue_rad2_s2": sol.modes.eigenvalues[i],
+                "backward_error": sol.modes.residuals[i],
+                "effective_mass": sol.effective_mass[i],
+                "effective_mass_fraction": fraction,
+            })
+        })
+        .collect();
+    let grid = |i: usize| fe.model.grids[i].id;
+    let summary = json!({
+        "title": case.title,
+        "analysis": "modes",
+        "model": {
+            "grids": fe.model.grids.len(),
+            "elements": fe.model.elements.len(),
+            "rigid_links": fe.model.links.len(),
+            "free_dofs": sol.modes.vectors.nrows(),
+            "auto_constrained": sol.auto_constrained.iter().map(|(g, c)| json!([grid(*g), c + 1])).collect::<Vec<_>>(),
+        },
+        "mass_properties": {
+            "mass_kg": mp.mass,
+            "center_of_gravity_m": mp.center_of_gravity,
+            "reference_point_m": fe.reference_point,
+            "inertia_reference_kg_m2": mp.inertia_reference,
+            "inertia_cg_kg_m2": mp.inertia_cg,
+        },
+        "solver": { "shift_rad2_s2": sol.modes.shift, "solves": sol.modes.solves },
+        "modes": modes,
+    });
+    let s = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
+    write_atomic(&out.join("summary.json"), s.as_bytes())?;
+    let mut csv = String::from(
+        "mode,frequency_hz,eigenvalue_rad2_s2,effective_mass_x_kg,effective_mass_y_kg,effective_mass_z_kg,effective_inertia_x_kg_m2,effective_inertia_y_kg_m2,effective_inertia_z_kg_m2\n",
+    );
+    for (i, fi) in f.iter().enumerate() {
+        let e = sol.effective_mass[i].map(|v| format!("{v:e}")).join(",");
+        csv.push_str(&format!("{},{fi:e},{:e},{e}\n", i + 1, sol.modes.eigenvalues[i]));
+    }
+    write_atomic(&out.join("frequencies.csv"), csv.as_bytes())?;
+    let labels: Vec<String> = f.iter().enumerate().map(|(i, fi)| format!("mode_{}_{:.3}Hz", i + 1, fi)).collect();
+    write_atomic(&out.join("modes.vtk"), modes_vtk(&fe.model, sol.shapes.as_ref(), &labels).as_bytes())?;
+    let modal = ModalModel::from_solution(&fe.model, sol, fe.damping_ratios.as_deref());
+    let s = serde_json::to_string(&modal).map_err(std::io::Error::other)?;
+    write_atomic(&out.join("modal-model.json"), s.as_bytes())
+}

@@ -30,7 +30,36 @@ fn summary_kind(p: &Path) -> String {
 }
 
 fn lookup<'a>(v: &'a serde_json::Value, dotted: &str) -> Option<&'a serde_json::Value> {
-    dotted.split('.').try_fold(v, |v, k| v.get(k))
+    dotted.split('.').try_fold(v, |v, k| k.parse::<usize>().ok().and_then(|i| v.get(i)).or_else(|| v.get(k)))
+}
+
+/// Compare a summary with the expected.toml beside the case (or rewrite it with COLLAR_REBASELINE).
+fn compare_with_expected(case: &Path, summary: &serde_json::Value) {
+    let expected_path = case.parent().unwrap().join("expected.toml");
+    let text = std::fs::read_to_string(&expected_path).unwrap();
+    let expected: toml::Table = toml::from_str(&text).unwrap();
+    let tol = expected["relative_tolerance"].as_float().unwrap();
+    let values = expected["values"].as_table().unwrap();
+    let rebaseline = std::env::var_os("COLLAR_REBASELINE").is_some();
+    let mut new_text = text.clone();
+    for (key, want) in values {
+        let got = lookup(summary, key).and_then(serde_json::Value::as_f64).unwrap_or_else(|| panic!("{key} missing"));
+        let want = want.as_float().or_else(|| want.as_integer().map(|i| i as f64)).unwrap();
+        let within = (got - want).abs() <= tol * want.abs();
+        if rebaseline {
+            // Only values outside the tolerance are rewritten (integers stay integers).
+            if !within {
+                let text =
+                    if got.fract() == 0.0 && values[key].is_integer() { format!("{got}") } else { format!("{got:?}") };
+                new_text = new_text.replace(&format!("\"{key}\" = {}", values[key]), &format!("\"{key}\" = {text}"));
+            }
+        } else {
+            assert!(within, "{}: {key} = {got}, expected {want}", case.display());
+        }
+    }
+    if rebaseline {
+        std::fs::write(&expected_path, new_text).unwrap();
+    }
 }
 
 /// Run an example and compare its summary.json with the sidecar expected.toml.
@@ -53,31 +82,7 @@ fn check_example(case: &str) {
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
-    let expected_path = case.parent().unwrap().join("expected.toml");
-    let text = std::fs::read_to_string(&expected_path).unwrap();
-    let expected: toml::Table = toml::from_str(&text).unwrap();
-    let tol = expected["relative_tolerance"].as_float().unwrap();
-    let values = expected["values"].as_table().unwrap();
-    let rebaseline = std::env::var_os("COLLAR_REBASELINE").is_some();
-    let mut new_text = text.clone();
-    for (key, want) in values {
-        let got = lookup(&summary, key).and_then(serde_json::Value::as_f64).unwrap_or_else(|| panic!("{key} missing"));
-        let want = want.as_float().or_else(|| want.as_integer().map(|i| i as f64)).unwrap();
-        let within = (got - want).abs() <= tol * want.abs();
-        if rebaseline {
-            // Only values outside the tolerance are rewritten (integers stay integers).
-            if !within {
-                let text =
-                    if got.fract() == 0.0 && values[key].is_integer() { format!("{got}") } else { format!("{got:?}") };
-                new_text = new_text.replace(&format!("\"{key}\" = {}", values[key]), &format!("\"{key}\" = {text}"));
-            }
-        } else {
-            assert!(within, "{}: {key} = {got}, expected {want}", case.display());
-        }
-    }
-    if rebaseline {
-        std::fs::write(&expected_path, new_text).unwrap();
-    }
+    compare_with_expected(&case, &summary);
     // The V–g table has every method's branches at every sweep point.
     let csv = std::fs::read_to_string(dir.path().join("vg.csv")).unwrap();
     assert!(csv.starts_with("method,mode,speed_m_s,density_kg_m3,dynamic_pressure_pa,sigma_1_s,omega_rad_s"));
@@ -92,11 +97,63 @@ fn examples_reproduce_their_expected_results() {
     check_example("examples/bact-dlm/open-loop.toml");
 }
 
+/// The AGARD 445.6 plate model: its modes against the expected values, the reference FE
+/// frequencies 9.60, 38.17, 48.35, 91.54 Hz within 8 % (shared/reference/agard445.md, Yates AGARD
+/// R-765) in the right order — 1st bending, 1st torsion, 2nd bending, 2nd torsion, read from the
+/// shapes — and the modal model file, which enters a case as `kind = "modal"`.
+#[test]
+fn agard_445_plate_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = root().join("examples/agard445/modes.toml");
+    let out = collar(&["run", case.to_str().unwrap(), "--out", dir.path().to_str().unwrap()], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    compare_with_expected(&case, &summary);
+    let reference = [9.60, 38.17, 48.35, 91.54];
+    for (i, r) in reference.iter().enumerate() {
+        let f = summary["modes"][i]["frequency_hz"].as_f64().unwrap();
+        assert!((f / r - 1.0).abs() < 0.08, "mode {}: {f} Hz vs {r} Hz", i + 1);
+    }
+    // Mode order from the shapes: the 16 × 16 grid is numbered chordwise first, 17 grids a row.
+    let modal: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("modal-model.json")).unwrap()).unwrap();
+    let w = |mode: usize, i: usize, j: usize| modal["shapes"][mode][j * 17 + i][2].as_f64().unwrap();
+    let torsion = |m: usize| w(m, 0, 16) * w(m, 16, 16) < 0.0;
+    let nodes = |m: usize| (1..16).filter(|&j| w(m, 8, j) * w(m, 8, j + 1) < 0.0).count();
+    assert!(!torsion(0) && nodes(0) == 0, "mode 1 is the first bending");
+    assert!(torsion(1), "mode 2 is the first torsion");
+    assert!(!torsion(2) && nodes(2) == 1, "mode 3 is the second bending");
+    assert!(torsion(3), "mode 4 is the second torsion");
+    let vtk = std::fs::read_to_string(dir.path().join("modes.vtk")).unwrap();
+    assert!(vtk.contains("POINTS 289 double") && vtk.contains("VECTORS mode_2_39.379Hz double"));
+    // The modal model file drives a flutter case as a structure.
+    let modal_case = format!(
+        "schema_version = 1\n[structure]\nkind = \"modal\"\nfile = \"{}\"\n\n[aero]\nkind = \"quasi-steady-matrices\"\n\
+         reference_length_m = 0.2794\nstiffness = {}\n\n[analysis]\nkind = \"flutter\"\n\
+         [analysis.sweep]\nspeed_m_s = {{ start = 10.0, stop = 20.0, points = 3 }}\ndensity_kg_m3 = 0.1\n",
+        dir.path().join("modal-model.json").display(),
+        "[[0.0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0]]"
+    );
+    let flutter = run_in(dir.path(), &modal_case);
+    assert_eq!(flutter["coordinates"][5], "mode6");
+    assert!(flutter["flutter"].is_null(), "no aerodynamic coupling, no flutter: {flutter}");
+    // Without aerodynamic forces the roots are the structure's: ω₁ = 2π f₁.
+    let csv = std::fs::read_to_string(dir.path().join("out/vg.csv")).unwrap();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let f1 = summary["modes"][0]["frequency_hz"].as_f64().unwrap();
+    let omega: f64 = row[6].parse().unwrap();
+    assert!((omega / (2.0 * std::f64::consts::PI * f1) - 1.0).abs() < 1e-8, "{row:?}");
+}
+
 #[test]
 fn examples_pass_check() {
-    for case in
-        ["examples/bact/open-loop.toml", "examples/typical-section/theodorsen.toml", "examples/bact-dlm/open-loop.toml"]
-    {
+    for case in [
+        "examples/bact/open-loop.toml",
+        "examples/typical-section/theodorsen.toml",
+        "examples/bact-dlm/open-loop.toml",
+        "examples/agard445/modes.toml",
+    ] {
         let out = collar(&["check", root().join(case).to_str().unwrap()], &root());
         assert!(out.status.success(), "{}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains(": ok"));

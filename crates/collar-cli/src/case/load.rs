@@ -2,7 +2,7 @@
 
 use super::matrix::{read_matrix_file, to_matrix};
 use super::schema::*;
-use super::{AeroModel, Case, CaseError, FlutterCase, LoadFailure, SCHEMA_VERSION};
+use super::{AeroModel, Case, CaseError, FeStructure, FlutterCase, LoadFailure, Loaded, ModesCase, SCHEMA_VERSION};
 use collar_aero::{
     Division, GafTable, Interpolation, Lattice, Rational, SectionDerivatives, Surface, Symmetries, Symmetry,
     TabulatedAero, Theodorsen,
@@ -21,10 +21,10 @@ use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 const SECTIONS: [&str; 3] = ["structure", "aero", "analysis"];
-const STRUCTURE_KINDS: [&str; 2] = ["matrices", "typical-section"];
+const STRUCTURE_KINDS: [&str; 4] = ["matrices", "typical-section", "finite-element", "modal"];
 const AERO_KINDS: [&str; 6] =
     ["quasi-steady-derivatives", "quasi-steady-matrices", "rational", "theodorsen", "tabulated", "doublet-lattice"];
-const ANALYSIS_KINDS: [&str; 1] = ["flutter"];
+const ANALYSIS_KINDS: [&str; 2] = ["flutter", "modes"];
 
 /// Collected problems, with the parsed document for span look-ups.
 struct Diagnostics<'a> {
@@ -56,7 +56,7 @@ fn span_of(doc: &Spanned<DeTable<'_>>, key: &str) -> Option<Range<usize>> {
 }
 
 /// Load and validate a case file.
-pub fn load(path: &Path) -> Result<Case, LoadFailure> {
+pub fn load(path: &Path) -> Result<Loaded, LoadFailure> {
     let source = std::fs::read_to_string(path).map_err(|e| LoadFailure::Io(path.to_path_buf(), e))?;
     let invalid = |errors| LoadFailure::Invalid { path: path.to_path_buf(), source: source.clone(), errors };
     let doc = match DeTable::parse(&source) {
@@ -137,7 +137,7 @@ fn quoted(kinds: &[&str]) -> String {
     kinds.iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(", ")
 }
 
-fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnostics<'_>) -> Option<Case> {
+fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnostics<'_>) -> Option<Loaded> {
     // Top level: plain keys go to RawTop, tables are the sections.
     let mut top = DeTable::new();
     let mut sections: [Option<&Spanned<DeValue<'_>>>; 3] = [None, None, None];
@@ -168,6 +168,10 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
             );
         }
     }
+    let analysis_kind = sections[2].and_then(|v| kind_of(d, "analysis", v, &ANALYSIS_KINDS));
+    if analysis_kind == Some("modes") {
+        return build_modes(d, base, path, raw_top?, sections);
+    }
     for (i, s) in SECTIONS.iter().enumerate() {
         if sections[i].is_none() {
             d.errors.push(CaseError {
@@ -183,6 +187,8 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
         let kind = kind_of(d, "structure", v, &STRUCTURE_KINDS)?;
         Some(match kind {
             "matrices" => RawStructure::Matrices(section(d, "structure", v)?),
+            "finite-element" => RawStructure::FiniteElement(section(d, "structure", v)?),
+            "modal" => RawStructure::Modal(section(d, "structure", v)?),
             _ => RawStructure::TypicalSection(section(d, "structure", v)?),
         })
     });
@@ -198,7 +204,7 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
         })
     });
     let analysis: Option<RawFlutter> = analysis.and_then(|v| {
-        kind_of(d, "analysis", v, &ANALYSIS_KINDS)?;
+        analysis_kind?;
         section(d, "analysis", v)
     });
     let (raw_top, structure, aero, analysis) = (raw_top?, structure?, aero?, analysis?);
@@ -220,12 +226,98 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
         );
         return None;
     }
-    Some(Case { path: path.to_path_buf(), title: raw_top.title, structure, aero, analysis })
+    Some(Loaded::Flutter(Box::new(Case { path: path.to_path_buf(), title: raw_top.title, structure, aero, analysis })))
+}
+
+/// A modes analysis: a finite-element structure, no aerodynamics.
+fn build_modes(
+    d: &mut Diagnostics<'_>,
+    base: &Path,
+    path: &Path,
+    top: RawTop,
+    sections: [Option<&Spanned<DeValue<'_>>>; 3],
+) -> Option<Loaded> {
+    let [structure, aero, analysis] = sections;
+    if let Some(v) = aero {
+        d.errors.push(CaseError {
+            key: "aero".into(),
+            span: Some(v.span()),
+            message: "a modes analysis takes no [aero] section".into(),
+        });
+    }
+    let _: RawModes = analysis.and_then(|v| section(d, "analysis", v))?;
+    let Some(v) = structure else {
+        d.at("structure", "the case has no [structure] section");
+        return None;
+    };
+    let kind = kind_of(d, "structure", v, &STRUCTURE_KINDS)?;
+    if kind != "finite-element" {
+        d.at("structure.kind", format!("a modes analysis needs a \"finite-element\" structure, not \"{kind}\""));
+        return None;
+    }
+    let raw: RawFiniteElement = section(d, "structure", v)?;
+    let fe = finite_element(d, base, &raw)?;
+    if !d.errors.is_empty() {
+        return None;
+    }
+    Some(Loaded::Modes(Box::new(ModesCase { path: path.to_path_buf(), title: top.title, structure: fe })))
+}
+
+/// Read a finite-element model and compute its modes.
+fn finite_element(d: &mut Diagnostics<'_>, base: &Path, raw: &RawFiniteElement) -> Option<FeStructure> {
+    if raw.modes == 0 {
+        d.at("structure.modes", "expected at least one mode");
+        return None;
+    }
+    if let Some(z) = &raw.damping_ratios {
+        if z.len() != raw.modes {
+            d.at("structure.damping_ratios", format!("{} ratios for {} modes", z.len(), raw.modes));
+            return None;
+        }
+        if z.iter().any(|v| !(v.is_finite() && *v >= 0.0 && *v < 1.0)) {
+            d.at("structure.damping_ratios", "each ratio must be in [0, 1)");
+            return None;
+        }
+    }
+    if raw.reference_point_m.iter().any(|v| !v.is_finite()) {
+        d.at("structure.reference_point_m", "must be finite");
+        return None;
+    }
+    let file = base.join(&raw.model);
+    let model = match collar_structure::fe::file::read(&file) {
+        Ok(m) => m.model,
+        Err(e) => {
+            d.at("structure.model", e.to_string());
+            return None;
+        }
+    };
+    let mut opts = collar_structure::fe::eigen::ModeOptions::new(raw.modes);
+    if let Some(f) = raw.shift_hz {
+        if !(f.is_finite() && f >= 0.0) {
+            d.at("structure.shift_hz", format!("expected a frequency ≥ 0 in Hz, got {f}"));
+            return None;
+        }
+        opts.shift = Some(-(2.0 * std::f64::consts::PI * f).powi(2));
+    }
+    match model.modes(&opts, raw.reference_point_m) {
+        Ok(solution) => Some(FeStructure {
+            model,
+            solution,
+            damping_ratios: raw.damping_ratios.clone(),
+            reference_point: raw.reference_point_m,
+        }),
+        Err(e) => {
+            d.at("structure.model", format!("{}: {e}", file.display()));
+            None
+        }
+    }
 }
 
 enum RawStructure {
     Matrices(RawMatrices),
     TypicalSection(RawTypicalSection),
+    FiniteElement(RawFiniteElement),
+    Modal(RawModal),
 }
 
 enum RawAero {
@@ -338,6 +430,39 @@ fn validate_structure(
                 None => model,
             };
             Some((model, None))
+        }
+        RawStructure::FiniteElement(raw) => {
+            let fe = finite_element(d, base, raw)?;
+            let modal = collar_structure::fe::modal::ModalModel::from_solution(
+                &fe.model,
+                &fe.solution,
+                fe.damping_ratios.as_deref(),
+            );
+            match modal.to_generalized() {
+                Ok(g) => Some((g, None)),
+                Err(e) => {
+                    d.at("structure.model", e.to_string());
+                    None
+                }
+            }
+        }
+        RawStructure::Modal(raw) => {
+            let file = base.join(&raw.file);
+            let text = match std::fs::read_to_string(&file) {
+                Ok(t) => t,
+                Err(e) => {
+                    d.at("structure.file", format!("cannot read {}: {e}", file.display()));
+                    return None;
+                }
+            };
+            let parsed: Result<collar_structure::fe::modal::ModalModel, _> = serde_json::from_str(&text);
+            match parsed.map_err(|e| e.to_string()).and_then(|m| m.to_generalized().map_err(|e| e.to_string())) {
+                Ok(g) => Some((g, None)),
+                Err(e) => {
+                    d.at("structure.file", format!("{}: {e}", file.display()));
+                    None
+                }
+            }
         }
         RawStructure::TypicalSection(t) => {
             let mut ok = positive(d, "structure.semichord_m", t.semichord_m, "the semichord");

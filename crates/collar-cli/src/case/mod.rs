@@ -37,6 +37,36 @@ pub struct Case {
     pub analysis: FlutterCase,
 }
 
+/// What a case file asks for.
+pub enum Loaded {
+    /// A flutter analysis.
+    Flutter(Box<Case>),
+    /// A modal analysis of a finite-element structure.
+    Modes(Box<ModesCase>),
+}
+
+/// A modal analysis.
+pub struct ModesCase {
+    /// The case file.
+    pub path: PathBuf,
+    /// Its title.
+    pub title: String,
+    /// The structure.
+    pub structure: FeStructure,
+}
+
+/// A finite-element structure and its modes.
+pub struct FeStructure {
+    /// The model.
+    pub model: collar_structure::fe::FeModel,
+    /// Its modes.
+    pub solution: collar_structure::fe::modal::ModalSolution,
+    /// Modal damping ratios.
+    pub damping_ratios: Option<Vec<f64>>,
+    /// Reference point of the weight generator, m.
+    pub reference_point: [f64; 3],
+}
+
 /// The aerodynamic models a case can hold.
 pub enum AeroModel {
     /// Quasi-steady (from derivatives or matrices) or a rational function.

@@ -92,6 +92,48 @@ pub struct RawTypicalSection {
     pub mass_ratio_density_kg_m3: Option<f64>,
 }
 
+/// `[structure] kind = "finite-element"`: a finite-element model (`collar-fem` file, see
+/// `docs/fem-format.md`) reduced to its lowest vibration modes.
+///
+/// The modal coordinates are mass-normalized (M = I, K = diag ω²); modal damping from
+/// `damping_ratios`. Flutter with a finite-element structure needs aerodynamics in the same modal
+/// coordinates (rational or tabulated).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawFiniteElement {
+    /// Must be "finite-element".
+    #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
+    pub kind: String,
+    /// The model file (`collar-fem`, JSON or TOML), relative to the case file.
+    pub model: PathBuf,
+    /// Number of modes to compute and keep (default 10).
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// Modal viscous damping ratios ζ, one per kept mode (default 0).
+    pub damping_ratios: Option<Vec<f64>>,
+    /// Shift of the eigensolver in Hz, below the lowest frequency (default: automatic).
+    pub shift_hz: Option<f64>,
+    /// Reference point in m for the weight generator and the effective masses (default origin).
+    #[serde(default)]
+    pub reference_point_m: [f64; 3],
+}
+
+fn default_modes() -> usize {
+    10
+}
+
+/// `[structure] kind = "modal"`: a modal model file (`collar-modal`, written by collar's modes
+/// analysis or by the user from another code; see `docs/fem-format.md`).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawModal {
+    /// Must be "modal".
+    #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
+    pub kind: String,
+    /// The modal model file (JSON), relative to the case file.
+    pub file: PathBuf,
+}
+
 /// `[aero] kind = "quasi-steady-derivatives"`: H(p) = K_a + p C_a + p² M_a of a pitch–plunge
 /// wing from stability derivatives (the BACT model, thesis eqs. 5.5–5.7).
 ///
@@ -454,4 +496,14 @@ pub struct RawFlutter {
     /// Solver options.
     #[serde(default)]
     pub solver: RawSolver,
+}
+
+/// `[analysis] kind = "modes"`: in-vacuo modes of a finite-element structure: frequencies,
+/// effective masses, mass properties, mode shapes (VTK) and the modal model file. No `[aero]`.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawModes {
+    /// Must be "modes".
+    #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
+    pub kind: String,
 }

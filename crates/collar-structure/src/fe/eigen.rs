@@ -12,7 +12,7 @@
 //!   (θ, y) has converged when ‖A y − θ y‖_M ≤ tol · θ; the residual of the original problem
 //!   as a backward error ‖K φ − λ M φ‖ / ((‖K‖ + |λ| ‖M‖) ‖φ‖) is reported with each mode.
 //!
-//! The default shift is σ = −10⁻⁶ min_i(K_ii / M_ii) (Rayleigh quotients of unit vectors bound the
+//! The default shift is σ = −10⁻⁸ min_i(K_ii / M_ii) (Rayleigh quotients of unit vectors bound the
 //! lowest eigenvalue from above, so this is small against the spectrum of interest while K_σ stays
 //! well conditioned for free-free models).
 
@@ -96,7 +96,7 @@ fn default_shift(k: &Sparse, m: &Sparse) -> Result<f64, StructureError> {
     }
     let ratio =
         kd.iter().zip(&md).filter(|(_, m)| **m > 1e-14 * mmax).map(|(k, m)| k / m).fold(f64::INFINITY, f64::min);
-    Ok(-1e-6 * ratio.max(f64::MIN_POSITIVE))
+    Ok(-1e-8 * ratio.max(f64::MIN_POSITIVE))
 }
 
 /// The lowest `opts.count` modes of K φ = λ M φ.

@@ -14,17 +14,22 @@
 //! - `assembly.rs`: sparse global matrices, the reduction u_g = T u_f over single-point and
 //!   multi-point constraints, zero-stiffness DOFs;
 //! - `eigen.rs`: the lowest modes by shift-invert (dense, or sparse Lanczos);
-//! - `statics.rs`: K u = f with reactions; `rigid.rs`: rigid-body modes and the weight generator.
+//! - `statics.rs`: K u = f with reactions; `rigid.rs`: rigid-body modes and the weight generator;
+//! - `modal.rs`: modes with effective masses, the modal model file; `file.rs`: the model file;
+//!   `vtk.rs`: mode shapes for ParaView.
 
 pub mod assembly;
 pub mod beam;
 pub mod eigen;
+pub mod file;
 pub mod links;
 pub mod mass;
+pub mod modal;
 pub mod plate;
 pub mod rigid;
 pub mod scalar;
 pub mod statics;
+pub mod vtk;
 
 pub use assembly::{Assembled, Reduction};
 pub use links::RigidLink;
