@@ -86,13 +86,13 @@ pub fn write_results(case: &Case, results: &Results, out: &Path) -> std::io::Res
 /// Write the results of a modes analysis into `out`: `summary.json`, `frequencies.csv`,
 /// `modes.vtk` and `modal-model.json`.
 pub fn write_modes(case: &crate::case::ModesCase, out: &Path) -> std::io::Result<()> {
-    use collar_structure::fe::{modal::ModalModel, rigid::mass_properties, vtk::modes_vtk};
+    use collar_structure::fe::{modal::ModalModel, vtk::modes_vtk};
     use serde_json::json;
     std::fs::create_dir_all(out)?;
     let fe = &case.structure;
     let sol = &fe.solution;
     let f = sol.modes.frequencies_hz();
-    let mp = mass_properties(&fe.model, fe.reference_point).map_err(std::io::Error::other)?;
+    let mp = &sol.mass_properties;
     let modes: Vec<_> = f
         .iter()
         .enumerate()

@@ -79,6 +79,9 @@ impl Reduction {
 
     /// Tᵀ A T for a global matrix A.
     pub fn reduce(&self, a: &Sparse) -> Result<Sparse, StructureError> {
+        if self.rows.iter().all(|r| r.len() <= 1 && r.iter().all(|&(_, t)| t == 1.0)) {
+            return Ok(self.select(a));
+        }
         let mut trip = Vec::with_capacity(a.compute_nnz());
         for t in a.as_ref().triplet_iter() {
             for &(ca, ta) in &self.rows[t.row] {
@@ -89,6 +92,35 @@ impl Reduction {
         }
         let n = self.free.len();
         Sparse::try_new_from_triplets(n, n, &trip).map_err(|e| StructureError::Numerical(format!("{e:?}")))
+    }
+}
+
+impl Reduction {
+    /// Tᵀ A T when T only selects DOFs: the free rows and columns of A, kept in order (no sort).
+    fn select(&self, a: &Sparse) -> Sparse {
+        let n = self.free.len();
+        let mut new_index = vec![usize::MAX; self.rows.len()];
+        for (j, &d) in self.free.iter().enumerate() {
+            new_index[d] = j;
+        }
+        let ar = a.as_ref();
+        let (col_ptr, row_idx, val) = (ar.col_ptr(), ar.row_idx(), ar.val());
+        let mut ptr = Vec::with_capacity(n + 1);
+        let mut rows = Vec::new();
+        let mut vals = Vec::new();
+        ptr.push(0);
+        for &d in &self.free {
+            for k in col_ptr[d]..col_ptr[d + 1] {
+                let r = new_index[row_idx[k]];
+                if r != usize::MAX {
+                    rows.push(r);
+                    vals.push(val[k]);
+                }
+            }
+            ptr.push(rows.len());
+        }
+        let symbolic = faer::sparse::SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
+        Sparse::new(symbolic, vals)
     }
 }
 
@@ -107,6 +139,8 @@ pub struct Assembled {
     pub reduction: Reduction,
     /// DOFs without stiffness and mass that were constrained automatically (grid, component).
     pub auto_constrained: Vec<(usize, usize)>,
+    /// The global matrices it was reduced from.
+    pub global: Global,
 }
 
 /// y = A x for a sparse A.
@@ -159,23 +193,34 @@ impl FeModel {
             };
             for (mat, out) in [(&em.stiffness, &mut kt), (&em.mass, &mut mt), (&em.damping, &mut ct)] {
                 let Some(a) = mat else { continue };
+                let rotated;
                 let a = match &rot {
-                    Some(b) => b.transpose() * a * b,
-                    None => a.clone(),
+                    Some(b) => {
+                        rotated = b.transpose() * a * b;
+                        &rotated
+                    }
+                    None => a,
                 };
-                if let Some(v) =
-                    a.col_iter().flat_map(|c| c.iter().copied().collect::<Vec<_>>()).find(|v| !v.is_finite())
-                {
+                let mut nonfinite = None;
+                for j in 0..a.ncols() {
+                    for i in 0..a.nrows() {
+                        if !a[(i, j)].is_finite() {
+                            nonfinite = Some(a[(i, j)]);
+                        }
+                    }
+                }
+                if let Some(v) = nonfinite {
                     return Err(StructureError::Element {
                         kind: e.kind(),
                         id: e.id(),
                         message: format!("its matrices have a non-finite entry {v}"),
                     });
                 }
-                for (i, &di) in dofs.iter().enumerate() {
-                    for (j, &dj) in dofs.iter().enumerate() {
-                        if a[(i, j)] != 0.0 {
-                            out.push(Triplet::new(di, dj, a[(i, j)]));
+                for (j, &dj) in dofs.iter().enumerate() {
+                    for (i, &di) in dofs.iter().enumerate() {
+                        let v = a[(i, j)];
+                        if v != 0.0 {
+                            out.push(Triplet::new(di, dj, v));
                         }
                     }
                 }
@@ -285,7 +330,28 @@ impl FeModel {
             return Err(StructureError::Model("the model has no grids".into()));
         }
         let global = self.assemble_global()?;
-        let mut extra = Vec::new();
+        // DOFs that no link touches and that have neither stiffness nor mass are constrained up
+        // front; the loop below catches the rest after the reduction.
+        let mut linked = vec![false; 6 * self.grids.len()];
+        for link in &self.links {
+            for (dof, coefs) in link.equations(self)? {
+                linked[dof] = true;
+                coefs.iter().for_each(|(d, _)| linked[*d] = true);
+            }
+        }
+        let (kd, md) = (diagonal(&global.stiffness), diagonal(&global.mass));
+        let kmax = kd.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let mmax = md.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let constrained: std::collections::HashSet<(usize, usize)> = self.constraints.iter().copied().collect();
+        let mut extra: Vec<(usize, usize)> = (0..kd.len())
+            .filter(|&d| {
+                !linked[d]
+                    && !constrained.contains(&(d / 6, d % 6))
+                    && kd[d].abs() <= ZERO_DIAGONAL * kmax
+                    && md[d].abs() <= ZERO_DIAGONAL * mmax
+            })
+            .map(|d| (d / 6, d % 6))
+            .collect();
         loop {
             let reduction = self.reduction(&extra)?;
             let stiffness = reduction.reduce(&global.stiffness)?;
@@ -313,7 +379,7 @@ impl FeModel {
                 if reduction.free.is_empty() {
                     return Err(StructureError::Model("every DOF of the model is constrained".into()));
                 }
-                return Ok(Assembled { stiffness, mass, damping, dofs, reduction, auto_constrained: extra });
+                return Ok(Assembled { stiffness, mass, damping, dofs, reduction, auto_constrained: extra, global });
             }
             extra.extend(new);
         }

@@ -20,7 +20,6 @@ use super::assembly::{Sparse, diagonal, multiply};
 use crate::StructureError;
 use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
-use faer::sparse::Triplet;
 use faer::{Mat, MatRef, Par, Side};
 
 /// Options of the modal solver.
@@ -116,10 +115,7 @@ pub fn lowest_modes(k: &Sparse, m: &Sparse, opts: &ModeOptions) -> Result<Modes,
         }
         None => default_shift(k, m)?,
     };
-    let mut trip: Vec<Triplet<usize, usize, f64>> =
-        k.as_ref().triplet_iter().map(|t| Triplet::new(t.row, t.col, *t.val)).collect();
-    trip.extend(m.as_ref().triplet_iter().map(|t| Triplet::new(t.row, t.col, -sigma * *t.val)));
-    let ks = Sparse::try_new_from_triplets(n, n, &trip).map_err(|e| StructureError::Numerical(format!("{e:?}")))?;
+    let ks = add(k, m, -sigma);
     let not_pd = || {
         StructureError::Numerical(format!(
             "K − σM with σ = {sigma:e} is not positive definite: the stiffness is indefinite or the shift is \
@@ -137,6 +133,49 @@ pub fn lowest_modes(k: &Sparse, m: &Sparse, opts: &ModeOptions) -> Result<Modes,
     let eigenvalues: Vec<f64> = values.iter().map(|t| sigma + 1.0 / t).collect();
     let residuals = residuals(k, m, &eigenvalues, vectors.as_ref());
     Ok(Modes { eigenvalues, vectors, residuals, shift: sigma, solves })
+}
+
+/// A + β B for sparse matrices of the same size with sorted columns (merged, no sort).
+fn add(a: &Sparse, b: &Sparse, beta: f64) -> Sparse {
+    let (a, b) = (a.as_ref(), b.as_ref());
+    let n = a.ncols();
+    let mut ptr = Vec::with_capacity(n + 1);
+    let mut rows = Vec::with_capacity(a.compute_nnz() + b.compute_nnz());
+    let mut vals = Vec::with_capacity(rows.capacity());
+    ptr.push(0);
+    for j in 0..n {
+        let (ra, va) = (a.symbolic().row_idx_of_col_raw(j), a.val_of_col(j));
+        let (rb, vb) = (b.symbolic().row_idx_of_col_raw(j), b.val_of_col(j));
+        let (mut p, mut q) = (0, 0);
+        while p < ra.len() || q < rb.len() {
+            let next_a = (p < ra.len()).then(|| ra[p]);
+            let next_b = (q < rb.len()).then(|| rb[q]);
+            let (i, v) = match (next_a, next_b) {
+                (Some(x), Some(y)) if x == y => {
+                    p += 1;
+                    q += 1;
+                    (x, va[p - 1] + beta * vb[q - 1])
+                }
+                (Some(x), Some(y)) if x < y => {
+                    p += 1;
+                    (x, va[p - 1])
+                }
+                (Some(x), None) => {
+                    p += 1;
+                    (x, va[p - 1])
+                }
+                (_, Some(y)) => {
+                    q += 1;
+                    (y, beta * vb[q - 1])
+                }
+                (None, None) => break,
+            };
+            rows.push(i);
+            vals.push(v);
+        }
+        ptr.push(rows.len());
+    }
+    Sparse::new(faer::sparse::SymbolicSparseColMat::new_checked(a.nrows(), n, ptr, None, rows), vals)
 }
 
 /// Backward errors ‖K φ − λ M φ‖ / ((‖K‖ + |λ| ‖M‖) ‖φ‖), Frobenius norms for the matrices.
@@ -225,7 +264,18 @@ fn orthonormalize(
 
 type Solutions = (Vec<f64>, Mat<f64>, usize);
 
+/// Append the columns of `b` to `a` (capacity reserved ahead).
+fn append(a: &mut Mat<f64>, b: &Mat<f64>) {
+    let ca = a.ncols();
+    a.resize_with(b.nrows(), ca + b.ncols(), |i, j| b[(i, j - ca)]);
+}
+
 /// Block Lanczos with thick restart on A = K_σ⁻¹ M.
+///
+/// The basis V (M-orthonormal) and its images A V are kept; Rayleigh–Ritz on H = (M V)ᵀ A V. With
+/// the pending block W (M-orthonormal) and C = (M W)ᵀ A V_last, A V = V H + W C E_lastᵀ, so the
+/// residual of a Ritz vector V s is W C s_last and ‖r‖_M = ‖C s_last‖: checked every step at no
+/// cost, and confirmed with the explicit residual before returning.
 fn lanczos(
     apply: &dyn Fn(MatRef<'_, f64>) -> Mat<f64>,
     m: &Sparse,
@@ -244,45 +294,64 @@ fn lanczos(
     // Start in the range of A (massless directions removed).
     let start = apply(Mat::from_fn(n, p, |_, _| start_rng.next()).as_ref());
     let mut solves = p;
-    let mut basis = Mat::<f64>::zeros(n, 0);
-    let mut mbasis = Mat::<f64>::zeros(n, 0);
-    let mut abasis = Mat::<f64>::zeros(n, 0);
+    let new_basis = || {
+        let mut b = Mat::<f64>::zeros(n, 0);
+        b.reserve(n, max_basis + p);
+        b
+    };
+    let (mut basis, mut mbasis, mut abasis) = (new_basis(), new_basis(), new_basis());
     let (mut block, mut mblock) = orthonormalize(start, basis.as_ref(), mbasis.as_ref(), m, &mut fresh);
+    // H = (M V)ᵀ A V, grown by the new block's rows and columns.
+    let mut h = Mat::<f64>::zeros(0, 0);
     loop {
         // Expand: A applied to the newest block.
         let ablock = apply(block.as_ref());
         solves += block.ncols();
-        basis = concat(&basis, &block);
-        mbasis = concat(&mbasis, &mblock);
-        abasis = concat(&abasis, &ablock);
-        (block, mblock) = orthonormalize(ablock, basis.as_ref(), mbasis.as_ref(), m, &mut fresh);
-        // Rayleigh–Ritz over the basis with known A-images.
+        append(&mut basis, &block);
+        append(&mut mbasis, &mblock);
+        append(&mut abasis, &ablock);
+        let last = block.ncols();
+        (block, mblock) = orthonormalize(ablock.clone(), basis.as_ref(), mbasis.as_ref(), m, &mut fresh);
+        let c = mblock.transpose() * &ablock;
         let nb_cols = basis.ncols();
+        let old = h.nrows();
+        let hnew = mbasis.transpose() * abasis.as_ref().subcols(old, nb_cols - old);
+        h.resize_with(nb_cols, nb_cols, |i, j| if j >= old { hnew[(i, j - old)] } else { hnew[(j, i - old)] });
+        for i in old..nb_cols {
+            for j in old..nb_cols {
+                h[(i, j)] = 0.5 * (hnew[(i, j - old)] + hnew[(j, i - old)]);
+            }
+        }
         if nb_cols < count && nb_cols + p <= max_basis {
             continue;
         }
-        let h = mbasis.transpose() * &abasis;
-        let h = Mat::from_fn(nb_cols, nb_cols, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
+        // Rayleigh–Ritz over the basis with known A-images.
         let evd = h.self_adjoint_eigen(Side::Lower).map_err(|e| StructureError::Numerical(format!("{e:?}")))?;
         let order: Vec<usize> = (0..nb_cols).rev().collect();
         let s = Mat::from_fn(nb_cols, nb_cols, |i, j| evd.U()[(i, order[j])]);
         let theta: Vec<f64> = order.iter().map(|&i| evd.S()[i]).collect();
         let want = count.min(nb_cols);
-        let sw = s.as_ref().subcols(0, want);
-        let y = &basis * sw;
-        // Residual of the shift-inverted problem, r = A y − θ y, in the M norm, relative to θ.
-        let mut r = &abasis * sw;
-        for (j, &t) in theta.iter().enumerate().take(want) {
-            let yj = y.col(j).to_owned();
-            r.col_mut(j).iter_mut().zip(yj.iter()).for_each(|(a, b)| *a -= t * b);
-        }
-        let mr = multiply(m, r.as_ref());
-        let converged = (0..want).all(|j| {
-            let rm = (r.col(j).transpose() * mr.col(j)).max(0.0).sqrt();
-            theta[j] > 0.0 && rm <= opts.tolerance * theta[j]
+        let estimate_ok = (0..want).all(|j| {
+            let tail = Mat::from_fn(last, 1, |i, _| s[(nb_cols - last + i, j)]);
+            theta[j] > 0.0 && (&c * &tail).norm_l2() <= opts.tolerance * theta[j]
         });
-        if converged && want == count {
-            return Ok((theta[..want].to_vec(), y, solves));
+        if estimate_ok {
+            // Confirm with the explicit residual r = A y − θ y in the M norm.
+            let sw = s.as_ref().subcols(0, want);
+            let y = &basis * sw;
+            let mut r = &abasis * sw;
+            for (j, &t) in theta.iter().enumerate().take(want) {
+                let yj = y.col(j).to_owned();
+                r.col_mut(j).iter_mut().zip(yj.iter()).for_each(|(a, b)| *a -= t * b);
+            }
+            let mr = multiply(m, r.as_ref());
+            let converged = (0..want).all(|j| {
+                let rm = (r.col(j).transpose() * mr.col(j)).max(0.0).sqrt();
+                rm <= 10.0 * opts.tolerance * theta[j]
+            });
+            if converged && want == count {
+                return Ok((theta[..want].to_vec(), y, solves));
+            }
         }
         if solves > opts.max_solves {
             return Err(StructureError::Numerical(format!(
@@ -294,14 +363,15 @@ fn lanczos(
             // Thick restart: keep the best Ritz vectors; the pending block continues the basis.
             let keep = (count + p).min(nb_cols);
             let sk = s.as_ref().subcols(0, keep);
-            basis = &basis * sk;
-            mbasis = &mbasis * sk;
-            abasis = &abasis * sk;
+            let restart = |a: &Mat<f64>| {
+                let mut b = new_basis();
+                append(&mut b, &(a * sk));
+                b
+            };
+            basis = restart(&basis);
+            mbasis = restart(&mbasis);
+            abasis = restart(&abasis);
+            h = Mat::from_fn(keep, keep, |i, j| if i == j { theta[i] } else { 0.0 });
         }
     }
-}
-
-fn concat(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
-    let (ca, cb) = (a.ncols(), b.ncols());
-    Mat::from_fn(b.nrows(), ca + cb, |i, j| if j < ca { a[(i, j)] } else { b[(i, j - ca)] })
 }

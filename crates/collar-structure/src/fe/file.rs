@@ -71,6 +71,8 @@ struct RawFile {
     #[serde(default)]
     trias: Vec<RawPlate>,
     #[serde(default)]
+    hexas: Vec<RawHexa>,
+    #[serde(default)]
     rigid_bodies: Vec<RawBody>,
     #[serde(default)]
     interpolations: Vec<RawInterpolation>,
@@ -178,6 +180,14 @@ struct RawPlate {
     grids: Vec<u32>,
     shell: u32,
     thickness: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHexa {
+    id: u32,
+    grids: [u32; 8],
+    material: u32,
 }
 
 #[derive(Debug, Deserialize)]
@@ -422,6 +432,16 @@ fn build(raw: RawFile) -> Result<ModelFile, String> {
                 Element::Tria { id: p.id, grids: [g[0], g[1], g[2]], shell }
             });
         }
+    }
+    for h in &raw.hexas {
+        let owner = format!("hexa {}", h.id);
+        claim(h.id, "hexa")?;
+        let g: Vec<usize> = h.grids.iter().map(|&id| grid(id, &owner)).collect::<Result<_, _>>()?;
+        elements.push(Element::Hexa {
+            id: h.id,
+            grids: std::array::from_fn(|i| g[i]),
+            material: isotropic(h.material, &owner)?,
+        });
     }
     let mut links = Vec::new();
     for b in &raw.rigid_bodies {

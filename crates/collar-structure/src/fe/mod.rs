@@ -8,7 +8,7 @@
 //! - elements: `beam.rs` (3-D beam, Euler–Bernoulli or Timoshenko, end offsets, consistent or
 //!   lumped mass), `scalar.rs` (rods, scalar springs and dampers), `mass.rs` (concentrated mass
 //!   with offset and full inertia tensor), `plate.rs` (flat shells: MITC4 quadrilateral and
-//!   DKT + CST triangle, isotropic or orthotropic);
+//!   DKT + CST triangle, isotropic or orthotropic), `solid.rs` (8-node hexahedron, C3D8);
 //! - `links.rs`: rigid bodies (RBE2-like) and interpolation elements (RBE3-like) as multi-point
 //!   constraints, eliminated exactly;
 //! - `assembly.rs`: sparse global matrices, the reduction u_g = T u_f over single-point and
@@ -28,6 +28,7 @@ pub mod modal;
 pub mod plate;
 pub mod rigid;
 pub mod scalar;
+pub mod solid;
 pub mod statics;
 pub mod vtk;
 
@@ -240,6 +241,15 @@ pub enum Element {
         /// Shell property.
         shell: Shell,
     },
+    /// 8-node hexahedral solid, isotropic.
+    Hexa {
+        /// User id.
+        id: u32,
+        /// Grid indices (1–4 around one face, 5–8 around the opposite one).
+        grids: [usize; 8],
+        /// Material.
+        material: Material,
+    },
 }
 
 impl Element {
@@ -252,7 +262,8 @@ impl Element {
             | Element::Damper { id, .. }
             | Element::Mass { id, .. }
             | Element::Quad { id, .. }
-            | Element::Tria { id, .. } => *id,
+            | Element::Tria { id, .. }
+            | Element::Hexa { id, .. } => *id,
         }
     }
 
@@ -266,6 +277,7 @@ impl Element {
             Element::Mass { .. } => "mass",
             Element::Quad { .. } => "quad",
             Element::Tria { .. } => "tria",
+            Element::Hexa { .. } => "hexa",
         }
     }
 
@@ -279,6 +291,7 @@ impl Element {
             Element::Mass { grid, .. } => vec![*grid],
             Element::Quad { grids, .. } => grids.to_vec(),
             Element::Tria { grids, .. } => grids.to_vec(),
+            Element::Hexa { grids, .. } => grids.to_vec(),
         }
     }
 }
@@ -398,6 +411,16 @@ impl FeModel {
             Element::Quad { grids, shell, .. } => {
                 let xyz = grids.map(pos);
                 let (k, m) = plate::quad_matrices(&xyz, shell).map_err(bad)?;
+                Ok(ElementMatrices {
+                    dofs: ElementDofs::Grids(grids.to_vec()),
+                    stiffness: Some(k),
+                    mass: Some(m),
+                    damping: None,
+                })
+            }
+            Element::Hexa { grids, material, .. } => {
+                let xyz = grids.map(pos);
+                let (k, m) = solid::hexa_matrices(&xyz, material).map_err(bad)?;
                 Ok(ElementMatrices {
                     dofs: ElementDofs::Grids(grids.to_vec()),
                     stiffness: Some(k),

@@ -24,6 +24,8 @@ pub struct ModalSolution {
     pub rigid_mass: [f64; 6],
     /// DOFs constrained automatically for lack of stiffness and mass.
     pub auto_constrained: Vec<(usize, usize)>,
+    /// The weight generator's mass properties about the reference.
+    pub mass_properties: super::rigid::MassProperties,
 }
 
 impl FeModel {
@@ -32,15 +34,17 @@ impl FeModel {
         let a = self.assemble()?;
         let modes = lowest_modes(&a.stiffness, &a.mass, opts)?;
         let shapes_g = a.reduction.expand(modes.vectors.as_ref());
-        let global = self.assemble_global()?;
         let phi_r = rigid_body_modes(self, reference);
-        let gamma = shapes_g.transpose() * multiply(&global.mass, phi_r.as_ref());
-        let mrr = phi_r.transpose() * multiply(&global.mass, phi_r.as_ref());
+        let m_phi_r = multiply(&a.global.mass, phi_r.as_ref());
+        let gamma = shapes_g.transpose() * &m_phi_r;
+        let mrr = phi_r.transpose() * &m_phi_r;
+        let mass_properties = super::rigid::mass_properties_from(&mrr, reference)?;
         let effective_mass = (0..shapes_g.ncols()).map(|i| std::array::from_fn(|d| gamma[(i, d)].powi(2))).collect();
         Ok(ModalSolution {
             shapes: self.to_basic(shapes_g.as_ref()),
             effective_mass,
             rigid_mass: std::array::from_fn(|d| mrr[(d, d)]),
+            mass_properties,
             modes,
             auto_constrained: a.auto_constrained,
         })

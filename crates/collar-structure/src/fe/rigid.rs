@@ -53,6 +53,12 @@ pub fn mass_properties(model: &FeModel, reference: [f64; 3]) -> Result<MassPrope
     let global = model.assemble_global()?;
     let phi = rigid_body_modes(model, reference);
     let mrr = phi.transpose() * super::assembly::multiply(&global.mass, phi.as_ref());
+    mass_properties_from(&mrr, reference)
+}
+
+/// Mass properties from the 6 × 6 rigid-body mass matrix about `reference`.
+pub fn mass_properties_from(mrr: &Mat<f64>, reference: [f64; 3]) -> Result<MassProperties, StructureError> {
+    let mrr = mrr.clone();
     let mass = mrr[(0, 0)];
     if !(mass.is_finite() && mass > 0.0) {
         return Err(StructureError::Numerical(format!("the model's total mass is {mass}")));

@@ -21,6 +21,7 @@ pub fn modes_vtk(model: &FeModel, shapes: MatRef<'_, f64>, labels: &[String]) ->
             Element::Beam { grids, .. } | Element::Rod { grids, .. } => Some((3, grids.to_vec())),
             Element::Quad { grids, .. } => Some((9, grids.to_vec())),
             Element::Tria { grids, .. } => Some((5, grids.to_vec())),
+            Element::Hexa { grids, .. } => Some((12, grids.to_vec())),
             Element::Mass { grid, .. } => Some((1, vec![*grid])),
             _ => None,
         })
