@@ -179,7 +179,8 @@ fn print_modes(c: &case::ModesCase, out: &Path) {
     for (i, f) in s.modes.frequencies_hz().iter().enumerate() {
         println!("  mode {:>3}: {f:>12.4} Hz", i + 1);
     }
-    println!("  results: {}/ (summary.json, frequencies.csv, modes.vtk, modal-model.json)", out.display());
+    let svg = if out.join("modes.svg").is_file() { ", modes.svg" } else { "" };
+    println!("  results: {}/ (summary.json, frequencies.csv, modes.vtk, modal-model.json{svg})", out.display());
 }
 
 fn print_headline(c: &case::Case, r: &output::summary::Results, out: &Path) {

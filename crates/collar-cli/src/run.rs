@@ -84,7 +84,7 @@ pub fn write_results(case: &Case, results: &Results, out: &Path) -> std::io::Res
 }
 
 /// Write the results of a modes analysis into `out`: `summary.json`, `frequencies.csv`,
-/// `modes.vtk` and `modal-model.json`.
+/// `modes.vtk`, `modal-model.json`, and `modes.svg` for models with beams or rods.
 pub fn write_modes(case: &crate::case::ModesCase, out: &Path) -> std::io::Result<()> {
     use collar_structure::fe::{modal::ModalModel, vtk::modes_vtk};
     use serde_json::json;
@@ -143,6 +143,10 @@ pub fn write_modes(case: &crate::case::ModesCase, out: &Path) -> std::io::Result
     write_atomic(&out.join("frequencies.csv"), csv.as_bytes())?;
     let labels: Vec<String> = f.iter().enumerate().map(|(i, fi)| format!("mode_{}_{:.3}Hz", i + 1, fi)).collect();
     write_atomic(&out.join("modes.vtk"), modes_vtk(&fe.model, sol.shapes.as_ref(), &labels).as_bytes())?;
+    let title = if case.title.is_empty() { "modes".to_string() } else { case.title.clone() };
+    if let Some(svg) = crate::output::modes_svg::modes_svg(&fe.model, sol.shapes.as_ref(), &f, &title) {
+        write_atomic(&out.join("modes.svg"), svg.map_err(std::io::Error::other)?.as_bytes())?;
+    }
     let modal = ModalModel::from_solution(&fe.model, sol, fe.damping_ratios.as_deref());
     let s = serde_json::to_string(&modal).map_err(std::io::Error::other)?;
     write_atomic(&out.join("modal-model.json"), s.as_bytes())

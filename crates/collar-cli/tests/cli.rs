@@ -146,6 +146,48 @@ fn agard_445_plate_modes() {
     assert!((omega / (2.0 * std::f64::consts::PI * f1) - 1.0).abs() < 1e-8, "{row:?}");
 }
 
+/// The cantilever and the free-free stick aircraft: expected values; the cantilever's bending
+/// frequencies against f = (βL)² √(EI/(ρAL⁴))/2π within 0.1 %; the aircraft's six rigid-body modes
+/// below 1e-4 of the first elastic one and carrying the whole mass; `modes.svg` drawn.
+#[test]
+fn beam_model_examples() {
+    for case in ["examples/cantilever/modes.toml", "examples/stick-aircraft/modes.toml"] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = root().join(case);
+        let out = collar(&["run", path.to_str().unwrap(), "--out", dir.path().to_str().unwrap()], dir.path());
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("modes.svg"));
+        let svg = std::fs::read_to_string(dir.path().join("modes.svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("mode "));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+        compare_with_expected(&path, &summary);
+        let f = |i: usize| summary["modes"][i]["frequency_hz"].as_f64().unwrap();
+        if case.contains("cantilever") {
+            let bending =
+                |bl: f64, i: f64| bl * bl * (70e9 * i / (2700.0 * 1e-3 * 16.0)).sqrt() / (2.0 * std::f64::consts::PI);
+            let (iy, iz) = (2.0833333333333e-7, 3.3333333333333e-8);
+            let exact = [
+                bending(1.8751, iz),
+                bending(1.8751, iy),
+                bending(4.6941, iz),
+                bending(4.6941, iy),
+                bending(7.8548, iz),
+            ];
+            for (i, e) in exact.iter().enumerate() {
+                assert!((f(i) / e - 1.0).abs() < 1e-3, "mode {}: {} vs {e}", i + 1, f(i));
+            }
+        } else {
+            assert!((0..6).all(|i| f(i) < 1e-4 * f(6)), "{summary}");
+            let mass = summary["mass_properties"]["mass_kg"].as_f64().unwrap();
+            for d in 0..3 {
+                let rigid: f64 = (0..6).map(|i| summary["modes"][i]["effective_mass"][d].as_f64().unwrap()).sum();
+                assert!((rigid / mass - 1.0).abs() < 1e-8, "direction {d}: {rigid} vs {mass}");
+            }
+        }
+    }
+}
+
 #[test]
 fn examples_pass_check() {
     for case in [
@@ -153,6 +195,8 @@ fn examples_pass_check() {
         "examples/typical-section/theodorsen.toml",
         "examples/bact-dlm/open-loop.toml",
         "examples/agard445/modes.toml",
+        "examples/cantilever/modes.toml",
+        "examples/stick-aircraft/modes.toml",
     ] {
         let out = collar(&["check", root().join(case).to_str().unwrap()], &root());
         assert!(out.status.success(), "{}", stderr(&out));

@@ -132,3 +132,35 @@ fn mean_axes_decouple_rigid_and_elastic_motion_and_keep_the_free_free_frequencie
         }
     }
 }
+
+/// Inertia relief of the free-free aircraft under a wing-tip force and a fuselage moment: the
+/// balanced load leaves no force at the support, the mean-axes deformation does not depend on
+/// which grid supports it and carries no rigid momentum (Φ_Rᵀ M u = 0), and about the CG the
+/// translational acceleration is the resultant over the mass.
+#[test]
+fn inertia_relief_is_independent_of_the_support() {
+    let model = aircraft();
+    let n = 6 * model.grids.len();
+    let mut f = Mat::<f64>::zeros(n, 1);
+    let tip = 11 + 7; // last grid of the first wing side
+    f[(6 * tip + 2, 0)] = 5000.0;
+    f[(6 * 3 + 4, 0)] = -2000.0;
+    let mp = mass_properties(&model, [0.0; 3]).unwrap();
+    let cg = mp.center_of_gravity;
+    let a = model.solve_inertia_relief(f.as_ref(), cg, 4).unwrap();
+    let b = model.solve_inertia_relief(f.as_ref(), cg, 0).unwrap();
+    assert!(a.support_residual < 1e-9 && b.support_residual < 1e-9, "{} {}", a.support_residual, b.support_residual);
+    let scale = a.displacements.norm_max();
+    assert!(scale > 0.0);
+    assert!((&a.displacements - &b.displacements).norm_max() < 1e-9 * scale);
+    let g = model.assemble_global().unwrap();
+    let phi = rigid_body_modes(&model, cg);
+    let momentum = phi.transpose() * collar_structure::fe::assembly::multiply(&g.mass, a.displacements.as_ref());
+    let m_scale = mp.mass * scale;
+    assert!(momentum.norm_max() < 1e-10 * m_scale, "{:e}", momentum.norm_max() / m_scale);
+    assert!((a.rigid_acceleration[(2, 0)] - 5000.0 / mp.mass).abs() < 1e-10 * 5000.0 / mp.mass);
+    // A constrained model is refused.
+    let mut held = model.clone();
+    held.constraints.push((0, 0));
+    assert!(held.solve_inertia_relief(f.as_ref(), cg, 4).unwrap_err().to_string().contains("free-free"));
+}

@@ -83,7 +83,8 @@ fn rows(a: &Mat<f64>) -> Vec<Vec<f64>> {
 }
 
 impl ModalModel {
-    /// From a modal solution: M = I, K = diag(ω²), C from modal damping ratios ζ (2 ζ ω) if given.
+    /// From a modal solution: M = I, K = diag(ω²), C = diag(2 ζ ω) from modal viscous damping
+    /// ratios ζ if given (for a structural damping g, the equivalent viscous ζ = g/2 at resonance).
     pub fn from_solution(model: &FeModel, sol: &ModalSolution, damping_ratios: Option<&[f64]>) -> Self {
         let n = sol.modes.eigenvalues.len();
         let omega: Vec<f64> = sol.modes.eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();

@@ -166,3 +166,61 @@ fn check_mechanism(
     }
     Ok(())
 }
+
+/// The solution of a free-free model under loads balanced by its rigid-body inertia.
+#[derive(Debug, Clone)]
+pub struct InertiaRelief {
+    /// Rigid-body accelerations about the reference point: (a_x, a_y, a_z) in m/s² and the angular
+    /// accelerations in rad/s², one column per load case: a = M_RR⁻¹ Φ_Rᵀ f.
+    pub rigid_acceleration: Mat<f64>,
+    /// Elastic displacements over all grid DOFs (grid frames) in mean axes: Φ_Rᵀ M u = 0.
+    pub displacements: Mat<f64>,
+    /// The largest force at the support DOFs relative to the applied load (0 for a balanced load).
+    pub support_residual: f64,
+}
+
+impl FeModel {
+    /// Inertia relief: the free-free model (no constraints) under loads f over all grid DOFs is
+    /// balanced by its rigid-body inertia, f_b = f − M Φ_R a, and deforms under f_b. The
+    /// deformation is solved with the six DOFs of `support` (a grid index) held, a statically
+    /// determinate support that carries no force for a balanced load, then expressed in mean
+    /// axes by removing its rigid part in the mass metric (so it does not depend on the support).
+    pub fn solve_inertia_relief(
+        &self,
+        loads: MatRef<'_, f64>,
+        reference: [f64; 3],
+        support: usize,
+    ) -> Result<InertiaRelief, StructureError> {
+        if !self.constraints.is_empty() {
+            return Err(StructureError::Model(
+                "inertia relief is for a free-free model: remove its single-point constraints".into(),
+            ));
+        }
+        if support >= self.grids.len() {
+            return Err(StructureError::Model(format!("the support grid index {support} does not exist")));
+        }
+        let global = self.assemble_global()?;
+        let phi = super::rigid::rigid_body_modes(self, reference);
+        let m_phi = multiply(&global.mass, phi.as_ref());
+        let mrr = phi.transpose() * &m_phi;
+        let llt = mrr.llt(Side::Lower).map_err(|_| {
+            StructureError::Model("the rigid-body mass matrix is singular: the model lacks mass or inertia".into())
+        })?;
+        let accel = llt.solve(phi.transpose() * loads);
+        let balanced = loads - &m_phi * &accel;
+        let mut held = self.clone();
+        held.constraints = (0..6).map(|c| (support, c)).collect();
+        let sol = held.solve_static(balanced.as_ref())?;
+        let scale = loads.norm_max().max(f64::MIN_POSITIVE);
+        let support_residual = (0..loads.ncols())
+            .flat_map(|j| (0..6).map(move |c| (c, j)))
+            .map(|(c, j)| sol.constraint_forces[(6 * support + c, j)].abs())
+            .fold(0.0, f64::max)
+            / scale;
+        // Mean axes: u − Φ_R M_RR⁻¹ Φ_Rᵀ M u.
+        let u = sol.displacements;
+        let rigid_part = llt.solve(m_phi.transpose() * &u);
+        let displacements = &u - &phi * &rigid_part;
+        Ok(InertiaRelief { rigid_acceleration: accel, displacements, support_residual })
+    }
+}
