@@ -3,8 +3,8 @@
 //!
 //! `cargo bench -p collar-aero --bench dlm_sweep [-- NCxNS]`
 
-use collar_aero::lattice::dlm::{KernelApproximation, oscillatory_increment};
-use collar_aero::lattice::vlm::steady_aic;
+use collar_aero::Symmetry;
+use collar_aero::lattice::dlm::{AicLu, KernelApproximation, aic_with_steady, steady_symmetric};
 use collar_aero::{Division, Lattice, Surface};
 use std::time::Instant;
 
@@ -27,15 +27,10 @@ fn main() {
     let ks: Vec<f64> = (1..=10).map(|i| 0.1 * i as f64).collect();
     let t = Instant::now();
     for &m in &machs {
-        let d0 = steady_aic(&lattice, m).unwrap();
+        let d0 = steady_symmetric(&lattice, m, Symmetry::None).unwrap();
         for &k in &ks {
-            let mut d = oscillatory_increment(&lattice, m, k, 0.5, KernelApproximation::Quartic).unwrap();
-            for j in 0..d.ncols() {
-                for i in 0..d.nrows() {
-                    d[(i, j)] += d0[(i, j)];
-                }
-            }
-            std::hint::black_box(d.partial_piv_lu());
+            let d = aic_with_steady(&lattice, &d0, m, k, 0.5, KernelApproximation::Quartic, Symmetry::None).unwrap();
+            std::hint::black_box(AicLu::new(d).unwrap());
         }
     }
     let s = t.elapsed().as_secs_f64();

@@ -3,7 +3,7 @@
 //!
 //! `cargo bench -p collar-aero --bench dlm_timing -- [NC×NS …]`
 
-use collar_aero::lattice::dlm::{KernelApproximation, aic};
+use collar_aero::lattice::dlm::{AicLu, KernelApproximation, aic};
 use collar_aero::{Division, Lattice, Surface};
 use std::time::Instant;
 
@@ -39,7 +39,7 @@ fn main() {
             let t = Instant::now();
             let l = wing(nc, ns);
             let d = aic(&l, 0.5, 0.5, 0.5, KernelApproximation::Quartic).unwrap();
-            let lu = d.partial_piv_lu();
+            let lu = AicLu::new(d).unwrap();
             std::hint::black_box(&lu);
             best = best.min(t.elapsed().as_secs_f64());
         }

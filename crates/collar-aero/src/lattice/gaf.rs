@@ -19,10 +19,9 @@
 //! Gust columns take the normalwash of a vertical gust `w_g e^{iω(t − (x − x₀)/V)}` per unit
 //! `w_g/V`: `w/V = n_z e^{−ik (x − x₀)/L_a}`.
 
-use super::dlm::{KernelApproximation, aic_symmetric, aic_with_steady, steady_symmetric};
+use super::dlm::{AicLu, KernelApproximation, aic_symmetric, aic_with_steady, steady_symmetric};
 use super::{Lattice, LatticeError, Symmetries};
 use crate::GafTable;
-use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use glam::DVec3;
 
@@ -178,7 +177,7 @@ pub fn generalized_forces(
             options.symmetry,
         )?;
         let w = modes.normalwash(k, options.reference_length);
-        let cp = d.partial_piv_lu().solve(&w);
+        let cp = AicLu::new(d)?.solve(w.as_ref());
         let h = Mat::from_fn(m, m, |i, j| {
             -(0..n).map(|b| cp[(b, j)] * (modes.load[(b, i)] * lattice.boxes[b].area)).sum::<c64>()
         });
@@ -213,7 +212,7 @@ pub fn gust_column(
         let bx = &lattice.boxes[b];
         c64::new(0.0, -k * (bx.collocation.x - x0) / options.reference_length).exp() * bx.normal.z
     });
-    let cp = d.partial_piv_lu().solve(&w);
+    let cp = AicLu::new(d)?.solve(w.as_ref());
     Ok((0..modes.names.len())
         .map(|i| -(0..n).map(|b| cp[(b, 0)] * (modes.load[(b, i)] * lattice.boxes[b].area)).sum::<c64>())
         .collect())

@@ -20,6 +20,7 @@
 
 pub mod dlm;
 pub mod gaf;
+pub(crate) mod lanes;
 pub mod vlm;
 pub mod vtk;
 

@@ -15,13 +15,15 @@
 //! `w/V` (the flow's angle of attack relative to the box, e.g. α for a flat wing) through
 //! `Δc_p = −D⁻¹ (w/V)`.
 
+use super::lanes::{F, ReceiverLanes, W, dispatch, par_columns};
 use super::{Lattice, LatticeBox, LatticeError};
 use faer::Mat;
 use glam::DVec3;
-use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// Velocity induced at `p` by a unit vortex segment from `a` to `b` (0 on the line itself).
+/// Velocity induced at `p` by a unit vortex segment from `a` to `b` (0 on the line itself);
+/// the scalar reference of [`segment_lanes`].
+#[cfg(test)]
 fn segment(p: DVec3, a: DVec3, b: DVec3) -> DVec3 {
     let (r1, r2) = (p - a, p - b);
     let c = r1.cross(r2);
@@ -36,6 +38,7 @@ fn segment(p: DVec3, a: DVec3, b: DVec3) -> DVec3 {
 }
 
 /// Velocity induced at `p` by a unit semi-infinite vortex from `a` to +∞ along +x (0 on its axis).
+#[cfg(test)]
 fn trailing(p: DVec3, a: DVec3, reference: f64) -> DVec3 {
     let r = p - a;
     let d = DVec3::X;
@@ -49,7 +52,8 @@ fn trailing(p: DVec3, a: DVec3, reference: f64) -> DVec3 {
 }
 
 /// Velocity induced at `p` by the unit horseshoe with bound segment `p1 → p3`.
-pub(crate) fn horseshoe(p: DVec3, p1: DVec3, p3: DVec3) -> DVec3 {
+#[cfg(test)]
+fn horseshoe(p: DVec3, p1: DVec3, p3: DVec3) -> DVec3 {
     let reference = (p3 - p1).length();
     segment(p, p1, p3) + trailing(p, p3, reference) - trailing(p, p1, reference)
 }
@@ -69,20 +73,71 @@ pub fn steady_aic(lattice: &Lattice, mach: f64) -> Result<Mat<f64>, LatticeError
 
 /// Steady influence of the horseshoes of `senders` on the collocation points of `receivers`.
 pub(crate) fn steady_influence(receivers: &[LatticeBox], senders: &[LatticeBox], beta: f64) -> Mat<f64> {
+    let lanes = ReceiverLanes::new(receivers, |_| 0.0);
+    let mut d = Mat::zeros(receivers.len(), senders.len());
+    par_columns(d.as_mut(), |j, col| steady_column(&lanes, &senders[j], beta, col));
+    d
+}
+
+dispatch! {
+    fn steady_column(lanes: &ReceiverLanes, sender: &LatticeBox, beta: f64, col: &mut [f64]) -> () {
+        for i in (0..lanes.len).step_by(W) {
+            let v = steady_lanes(lanes, i, sender, beta);
+            let n = W.min(lanes.len - i);
+            col[i..i + n].copy_from_slice(&v.0[..n]);
+        }
+    }
+}
+
+/// D⁰ for the receiving boxes `i..i + W` of `lanes` and one sending box.
+#[inline(always)]
+pub(crate) fn steady_lanes(lanes: &ReceiverLanes, i: usize, sender: &LatticeBox, beta: f64) -> F {
+    let load = |v: &[f64]| ReceiverLanes::load(v, i);
+    let p = [load(&lanes.x) / beta, load(&lanes.y), load(&lanes.z)];
     let stretch = |v: DVec3| DVec3::new(v.x / beta, v.y, v.z);
-    let rows: Vec<Vec<f64>> = super::pool().install(|| {
-        receivers
-            .par_iter()
-            .map(|r| {
-                let p = stretch(r.collocation);
-                senders
-                    .iter()
-                    .map(|s| horseshoe(p, stretch(s.p1), stretch(s.p3)).dot(r.normal) * 0.5 * s.chord)
-                    .collect()
-            })
-            .collect()
-    });
-    Mat::from_fn(receivers.len(), senders.len(), |i, j| rows[i][j])
+    let v = horseshoe_lanes(p, stretch(sender.p1), stretch(sender.p3));
+    let n = [load(&lanes.normal[0]), load(&lanes.normal[1]), load(&lanes.normal[2])];
+    (v[0] * n[0] + v[1] * n[1] + v[2] * n[2]) * 0.5 * sender.chord
+}
+
+/// [`horseshoe`] at `W` points.
+#[inline(always)]
+fn horseshoe_lanes(p: [F; 3], p1: DVec3, p3: DVec3) -> [F; 3] {
+    let reference = (p3 - p1).length();
+    let s = segment_lanes(p, p1, p3);
+    let t3 = trailing_lanes(p, p3, reference);
+    let t1 = trailing_lanes(p, p1, reference);
+    [s[0] + t3[0] - t1[0], s[1] + t3[1] - t1[1], s[2] + t3[2] - t1[2]]
+}
+
+/// [`segment`] at `W` points.
+#[inline(always)]
+fn segment_lanes(p: [F; 3], a: DVec3, b: DVec3) -> [F; 3] {
+    let r1 = [p[0] - a.x, p[1] - a.y, p[2] - a.z];
+    let r2 = [p[0] - b.x, p[1] - b.y, p[2] - b.z];
+    let c = [r1[1] * r2[2] - r2[1] * r1[2], r1[2] * r2[0] - r2[2] * r1[0], r1[0] * r2[1] - r2[0] * r1[1]];
+    let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    let l1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
+    let l2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
+    let scale = (b - a).length_squared();
+    let tiny = F::splat(1e-10 * scale.sqrt());
+    let off = l1.gt(tiny) & l2.gt(tiny) & c2.gt(F::splat(1e-20 * scale * scale));
+    let r0 = b - a;
+    let (i1, i2) = (1.0 / l1, 1.0 / l2);
+    let dot = r0.x * (r1[0] * i1 - r2[0] * i2) + r0.y * (r1[1] * i1 - r2[1] * i2) + r0.z * (r1[2] * i1 - r2[2] * i2);
+    let f = off.select(dot / (4.0 * PI * c2), F::splat(0.0));
+    [c[0] * f, c[1] * f, c[2] * f]
+}
+
+/// [`trailing`] at `W` points.
+#[inline(always)]
+fn trailing_lanes(p: [F; 3], a: DVec3, reference: f64) -> [F; 3] {
+    let r = [p[0] - a.x, p[1] - a.y, p[2] - a.z];
+    let c2 = r[2] * r[2] + r[1] * r[1];
+    let l = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+    let off = l.gt(F::splat(1e-10 * reference)) & c2.gt(F::splat(1e-20 * reference * reference));
+    let f = off.select((1.0 + r[0] / l) / (4.0 * PI * c2), F::splat(0.0));
+    [F::splat(0.0), -r[2] * f, r[1] * f]
 }
 
 /// A steady VLM solution.
@@ -188,5 +243,28 @@ mod tests {
         let v = trailing(DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO, 1.0);
         assert!((v.length() - 1.0 / (4.0 * PI)).abs() < 1e-15);
         assert!(v.z > 0.0, "right-hand rule about +x at +y gives +z");
+    }
+
+    /// The lanes give the scalar horseshoe's velocity, on and off its lines.
+    #[test]
+    fn horseshoe_lanes_agree_with_the_scalar_horseshoe() {
+        let (p1, p3) = (DVec3::new(0.1, -0.3, 0.05), DVec3::new(0.4, 0.5, 0.2));
+        let mut pts: Vec<DVec3> = (0..61)
+            .map(|i| {
+                let t = i as f64;
+                DVec3::new((0.37 * t).sin() * 2.0, (0.11 * t).cos() * 1.5, (0.23 * t).sin() * 0.7)
+            })
+            .collect();
+        // On the bound segment, at its ends, on a trailing leg: zero there.
+        pts.extend([p1, p3, 0.5 * (p1 + p3), p3 + DVec3::X * 2.0, p1 - DVec3::X]);
+        for c in pts.chunks(W) {
+            let lane = |f: fn(DVec3) -> f64| F(std::array::from_fn(|l| f(c[l.min(c.len() - 1)])));
+            let v = horseshoe_lanes([lane(|p| p.x), lane(|p| p.y), lane(|p| p.z)], p1, p3);
+            for (l, &p) in c.iter().enumerate() {
+                let want = horseshoe(p, p1, p3);
+                let got = DVec3::new(v[0].0[l], v[1].0[l], v[2].0[l]);
+                assert!((got - want).length() <= 1e-14 * want.length().max(1.0), "{p}: {got} vs {want}");
+            }
+        }
     }
 }

@@ -19,7 +19,7 @@ const LASCHKA: [f64; 11] = [
 ];
 const LASCHKA_C: f64 = 0.372;
 
-const DESMARAIS: [f64; 12] = [
+pub(crate) const DESMARAIS: [f64; 12] = [
     0.000319759140,
     -0.000055461471,
     0.002726074362,
@@ -33,10 +33,10 @@ const DESMARAIS: [f64; 12] = [
     -0.012677284771,
     0.001787032960,
 ];
-const DESMARAIS_B: f64 = 0.009054814793;
+pub(crate) const DESMARAIS_B: f64 = 0.009054814793;
 
 /// Exponential factors below this contribute nothing at double precision.
-const NEGLIGIBLE: f64 = 1e-30;
+pub(crate) const NEGLIGIBLE: f64 = 1e-30;
 
 /// I1 e^{iku}, I2 e^{iku} for u1 ≥ 0, i.e. without the common factor e^{−i k1 u1} (Rodden 1971,
 /// eqs. A.1, A.4, A.6, A.8; I2 divided by 3); I2 only when `with_i2`.
