@@ -10,13 +10,16 @@
 //! - [`geometry`]: face area vectors and centres, cell volumes and centroids, wall distance;
 //! - [`renumber`]: reverse Cuthill–McKee cell ordering and the bandwidth it reduces;
 //! - [`quality`]: non-orthogonality, skewness, aspect ratio, scaled Jacobian, the tetrahedral
-//!   shape measures ρ, γ, η, inverted-cell detection and histograms.
+//!   shape measures ρ, γ, η, inverted-cell detection and histograms;
+//! - [`deform`]: the hierarchical mesh deformation (weighted-least-squares rigid + linear
+//!   motion of the walls, sparse inverse-distance weighting of the residual).
 //!
 //! SI units: coordinates and distances in m, areas in m², volumes in m³, angles in rad.
 #![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with the non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod deform;
 pub mod error;
 pub mod generate;
 pub mod geometry;

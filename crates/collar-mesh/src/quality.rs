@@ -46,8 +46,8 @@ pub fn non_orthogonality(mesh: &Mesh, faces: &FaceGeometry, cells: &CellGeometry
                 faces.centres[f] - cp
             };
             let s = faces.area_vectors[f];
-            let denom = d.length() * s.length();
-            if denom > 0.0 { (d.dot(s) / denom).clamp(-1.0, 1.0).acos() } else { 0.0 }
+            // atan2 rather than acos: well conditioned near 0 (acos(1 − ε) ≈ √(2ε)).
+            if d.length() * s.length() > 0.0 { d.cross(s).length().atan2(d.dot(s)) } else { 0.0 }
         })
         .collect()
 }

@@ -1,0 +1,299 @@
+//! Hierarchical mesh deformation (the design's "mesh deformation, hierarchical").
+//!
+//! The motion of the solid walls is split into (a) the rigid + linear part Δx = s + T x,
+//! identified by weighted least squares from the wall nodes with weights equal to their lumped
+//! boundary face areas ([`wls`]), which is applied to every mesh node, and (b) the residual
+//! ε_j = Δx_j − s − T x_j of the wall nodes, spread into the volume by sparse inverse distance
+//! weighting ([`sidw`]). A rigid motion of the walls, however large, is carried by (a) exactly,
+//! so the mesh moves rigidly and its quality is unchanged. Nodes of "fixed" patches (far field)
+//! take a zero residual: they follow the rigid + linear motion in mode (a)+(b) and stay where
+//! they are when only (b) is used.
+
+pub mod sidw;
+pub mod wls;
+
+pub use sidw::{SidwOperator, SidwParams};
+pub use wls::{LinearMotion, WlsOperator, polar_rotation, rotation_matrix, rotation_vector};
+
+use crate::geometry::polygon_area_centre;
+use crate::mesh::Mesh;
+use glam::DVec3;
+use thiserror::Error;
+
+/// Errors of the mesh deformation.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum DeformError {
+    /// Inconsistent input (lengths, non-finite values, bad parameters, unknown patches).
+    #[error("mesh deformation: {0}")]
+    Input(String),
+    /// The wall geometry does not determine the requested motion.
+    #[error("mesh deformation: {0}")]
+    Degenerate(String),
+}
+
+/// Wall nodes of the given patches (sorted) and their weights: each face's area (m²) lumped
+/// equally to its vertices.
+pub fn lumped_wall_weights(mesh: &Mesh, patches: &[usize]) -> (Vec<usize>, Vec<f64>) {
+    let nodes = mesh.patch_points(patches);
+    let mut local = vec![usize::MAX; mesh.n_points()];
+    for (i, &v) in nodes.iter().enumerate() {
+        local[v] = i;
+    }
+    let mut w = vec![0.0; nodes.len()];
+    for &p in patches {
+        for f in mesh.patches()[p].faces() {
+            let face = mesh.face(f);
+            let a = polygon_area_centre(mesh.points(), face).0.length() / face.len() as f64;
+            for &v in face {
+                w[local[v]] += a;
+            }
+        }
+    }
+    (nodes, w)
+}
+
+/// Which levels of the hierarchy are used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeformMode {
+    /// Only (a): every node follows the least-squares rigid + linear motion.
+    Linear,
+    /// Only (b): the wall displacements themselves spread by SIDW.
+    Sidw,
+    /// (a) + (b): the rigid + linear motion plus the SIDW-spread residual.
+    LinearAndSidw,
+}
+
+/// Parameters of the hierarchical deformation.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct DeformParams {
+    /// Levels used. Default [`DeformMode::LinearAndSidw`].
+    pub mode: DeformMode,
+    /// SIDW parameters (unused in [`DeformMode::Linear`]).
+    pub sidw: SidwParams,
+}
+
+impl Default for DeformParams {
+    fn default() -> Self {
+        DeformParams { mode: DeformMode::LinearAndSidw, sidw: SidwParams::default() }
+    }
+}
+
+impl DeformParams {
+    /// Parameters with the given mode and SIDW settings.
+    pub fn new(mode: DeformMode, sidw: SidwParams) -> Self {
+        DeformParams { mode, sidw }
+    }
+}
+
+/// The result of one deformation step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Deformation {
+    /// Displacement of every mesh point in m.
+    pub displacements: Vec<DVec3>,
+    /// The identified rigid + linear motion (`None` in [`DeformMode::Sidw`]).
+    pub motion: Option<LinearMotion>,
+}
+
+/// The hierarchical deformation operator of a mesh, built once for its reference configuration.
+#[derive(Debug, Clone)]
+pub struct HierarchicalDeformer {
+    mode: DeformMode,
+    reference: Vec<DVec3>,
+    wall_nodes: Vec<usize>,
+    n_fixed: usize,
+    wls: Option<WlsOperator>,
+    sidw: Option<SidwOperator>,
+}
+
+impl HierarchicalDeformer {
+    /// The operator for `mesh` in its current configuration with wall patches `walls` (whose
+    /// displacements are prescribed) and fixed patches `fixed` (zero residual).
+    pub fn new(mesh: &Mesh, walls: &[usize], fixed: &[usize], params: &DeformParams) -> Result<Self, DeformError> {
+        let n_patches = mesh.patches().len();
+        if let Some(&p) = walls.iter().chain(fixed).find(|&&p| p >= n_patches) {
+            return Err(DeformError::Input(format!("patch index {p} out of range ({n_patches} patches)")));
+        }
+        let (wall_nodes, weights) = lumped_wall_weights(mesh, walls);
+        if wall_nodes.is_empty() {
+            return Err(DeformError::Input("the wall patches have no faces".into()));
+        }
+        let pts = mesh.points();
+        let wall_x: Vec<DVec3> = wall_nodes.iter().map(|&v| pts[v]).collect();
+        let wls = match params.mode {
+            DeformMode::Sidw => None,
+            _ => Some(WlsOperator::new(&wall_x, &weights)?),
+        };
+        let fixed_nodes: Vec<usize> =
+            mesh.patch_points(fixed).into_iter().filter(|v| wall_nodes.binary_search(v).is_err()).collect();
+        let sidw = match params.mode {
+            DeformMode::Linear => None,
+            _ => {
+                let mut sources = wall_x;
+                sources.extend(fixed_nodes.iter().map(|&v| pts[v]));
+                Some(SidwOperator::new(pts, &sources, params.sidw)?)
+            }
+        };
+        Ok(HierarchicalDeformer {
+            mode: params.mode,
+            reference: pts.to_vec(),
+            wall_nodes,
+            n_fixed: fixed_nodes.len(),
+            wls,
+            sidw,
+        })
+    }
+
+    /// The wall nodes (mesh point indices, sorted) whose displacements [`Self::deform`] takes.
+    pub fn wall_nodes(&self) -> &[usize] {
+        &self.wall_nodes
+    }
+
+    /// The SIDW operator, if the mode uses one.
+    pub fn sidw(&self) -> Option<&SidwOperator> {
+        self.sidw.as_ref()
+    }
+
+    /// Displacements (m) of all mesh points for the wall-node displacements `wall_dx` (m, in the
+    /// order of [`Self::wall_nodes`]), relative to the reference configuration.
+    pub fn deform(&self, wall_dx: &[DVec3]) -> Result<Deformation, DeformError> {
+        if wall_dx.len() != self.wall_nodes.len() {
+            return Err(DeformError::Input(format!(
+                "{} wall displacements for {} wall nodes",
+                wall_dx.len(),
+                self.wall_nodes.len()
+            )));
+        }
+        let motion = self.wls.as_ref().map(|w| w.fit(wall_dx)).transpose()?;
+        let mut displacements: Vec<DVec3> = match &motion {
+            Some(m) => self.reference.iter().map(|&x| m.displacement(x)).collect(),
+            None => vec![DVec3::ZERO; self.reference.len()],
+        };
+        if let Some(sidw) = &self.sidw {
+            let mut values: Vec<DVec3> = match &motion {
+                Some(m) => {
+                    self.wall_nodes.iter().zip(wall_dx).map(|(&v, &d)| d - m.displacement(self.reference[v])).collect()
+                }
+                None => wall_dx.to_vec(),
+            };
+            values.extend(std::iter::repeat_n(DVec3::ZERO, self.n_fixed));
+            let spread = sidw.apply(&values)?;
+            for (d, s) in displacements.iter_mut().zip(spread) {
+                *d += s;
+            }
+        }
+        // Wall nodes take their prescribed displacement exactly.
+        for (&v, &d) in self.wall_nodes.iter().zip(wall_dx) {
+            displacements[v] = d;
+        }
+        Ok(Deformation { displacements, motion })
+    }
+
+    /// The mode this operator was built for.
+    pub fn mode(&self) -> DeformMode {
+        self.mode
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{BOX_PATCHES, BoxCells, box_mesh_with_cavity};
+    use crate::quality::Quality;
+    use glam::DMat3;
+
+    /// A tetrahedral box [−1, 1]³ around a cubic cavity [−⅓, ⅓]³ (the "wall").
+    fn cavity_mesh(kind: BoxCells) -> Mesh {
+        box_mesh_with_cavity([6, 6, 6], DVec3::splat(-1.0), DVec3::ONE, kind, Some([2..4, 2..4, 2..4])).unwrap()
+    }
+
+    fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| if x.is_nan() && y.is_nan() { 0.0 } else { (x - y).abs() }).fold(0.0, f64::max)
+    }
+
+    /// Acceptance (issue 9): a 30° rotation about an arbitrary axis plus a translation of the
+    /// wall moves the whole mesh rigidly to round-off; quality unchanged to 1e-10.
+    #[test]
+    fn rigid_wall_motion_moves_the_mesh_rigidly() {
+        for kind in [BoxCells::Tetrahedra, BoxCells::Mixed] {
+            let mesh = cavity_mesh(kind);
+            let wall = mesh.patch_index("cavity").unwrap();
+            let far: Vec<usize> = BOX_PATCHES.iter().map(|p| mesh.patch_index(p).unwrap()).collect();
+            let psi = DVec3::new(0.3, -0.8, 0.52).normalize() * 30f64.to_radians();
+            let r = rotation_matrix(psi);
+            let t = DVec3::new(0.25, -0.4, 0.15);
+            let rigid = |x: DVec3| (r - DMat3::IDENTITY) * x + t;
+            let q0 = Quality::of(&mesh);
+            for mode in [DeformMode::Linear, DeformMode::LinearAndSidw] {
+                let params = DeformParams::new(mode, SidwParams::default());
+                let def = HierarchicalDeformer::new(&mesh, &[wall], &far, &params).unwrap();
+                let wall_dx: Vec<DVec3> = def.wall_nodes().iter().map(|&v| rigid(mesh.points()[v])).collect();
+                let out = def.deform(&wall_dx).unwrap();
+                let motion = out.motion.unwrap();
+                assert!((motion.rotation_vector().unwrap() - psi).length() < 1e-14);
+                for (x, d) in mesh.points().iter().zip(&out.displacements) {
+                    assert!((*d - rigid(*x)).length() < 1e-14, "{kind:?} {mode:?}");
+                }
+                let mut moved = mesh.clone();
+                for (x, d) in moved.points_mut().iter_mut().zip(&out.displacements) {
+                    *x += *d;
+                }
+                let q1 = Quality::of(&moved);
+                assert!(max_abs_diff(&q0.non_orthogonality, &q1.non_orthogonality) < 1e-10);
+                assert!(max_abs_diff(&q0.skewness, &q1.skewness) < 1e-10);
+                assert!(max_abs_diff(&q0.aspect_ratio, &q1.aspect_ratio) < 1e-10);
+                assert!(max_abs_diff(&q0.scaled_jacobian, &q1.scaled_jacobian) < 1e-10);
+                assert!(max_abs_diff(&q0.volumes, &q1.volumes) < 1e-10);
+                for (a, b) in q0.tet.iter().zip(&q1.tet) {
+                    if let (Some(a), Some(b)) = (a, b) {
+                        assert!((a.rho - b.rho).abs() < 1e-10 && (a.gamma - b.gamma).abs() < 1e-10);
+                        assert!((a.eta - b.eta).abs() < 1e-10);
+                    }
+                }
+                assert!(q1.inverted_cells.is_empty() && q1.inverted_faces.is_empty());
+            }
+        }
+    }
+
+    /// A non-rigid wall motion: the wall takes it exactly, the far field follows the fitted
+    /// rigid + linear motion, and the mesh stays valid.
+    #[test]
+    fn a_bent_wall_is_followed_and_the_far_field_gets_the_linear_part() {
+        let mesh = cavity_mesh(BoxCells::Tetrahedra);
+        let wall = mesh.patch_index("cavity").unwrap();
+        let far: Vec<usize> = BOX_PATCHES.iter().map(|p| mesh.patch_index(p).unwrap()).collect();
+        let bend = |x: DVec3| DVec3::new(0.0, 0.0, 0.4 * x.x * x.x) + DVec3::new(0.05, 0.0, 0.0);
+        for mode in [DeformMode::Sidw, DeformMode::LinearAndSidw] {
+            let params = DeformParams::new(mode, SidwParams::new(3.0, 1e-2, 8));
+            let def = HierarchicalDeformer::new(&mesh, &[wall], &far, &params).unwrap();
+            let wall_dx: Vec<DVec3> = def.wall_nodes().iter().map(|&v| bend(mesh.points()[v])).collect();
+            let out = def.deform(&wall_dx).unwrap();
+            for (&v, d) in def.wall_nodes().iter().zip(&wall_dx) {
+                assert_eq!(out.displacements[v], *d);
+            }
+            let far_nodes = mesh.patch_points(&far);
+            for &v in &far_nodes {
+                let expect = out.motion.map_or(DVec3::ZERO, |m| m.displacement(mesh.points()[v]));
+                assert!((out.displacements[v] - expect).length() < 1e-14, "{mode:?}");
+            }
+            let mut moved = mesh.clone();
+            for (x, d) in moved.points_mut().iter_mut().zip(&out.displacements) {
+                *x += *d;
+            }
+            moved.check().unwrap();
+            assert!(Quality::of(&moved).inverted_faces.is_empty(), "{mode:?}");
+        }
+        let e = HierarchicalDeformer::new(&mesh, &[99], &[], &DeformParams::default()).unwrap_err();
+        assert!(e.to_string().contains("patch index 99"));
+    }
+
+    #[test]
+    fn lumped_weights_sum_to_the_wall_area() {
+        let mesh = cavity_mesh(BoxCells::Mixed);
+        let (nodes, w) = lumped_wall_weights(&mesh, &[mesh.patch_index("cavity").unwrap()]);
+        assert_eq!(nodes.len(), 3 * 3 * 3 - 1, "the surface nodes of a 3 × 3 × 3 node block");
+        let area = 6.0 * (2.0f64 / 3.0).powi(2);
+        assert!((w.iter().sum::<f64>() - area).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,225 @@
+//! Sparse inverse distance weighting (SIDW) of boundary residuals into the volume.
+//!
+//! Each target point x_k receives Δx_k = Σ_j W_kj ε_j from the source points x_j (wall nodes
+//! with their residual ε_j, and optionally fixed nodes with ε = 0), with the kernel
+//! w_kj = ‖x_k − x_j‖^(−p) normalised to Σ_j W_kj = 1 over the entries kept. An entry is kept
+//! when its weight relative to the row's largest weight is at least ξ, i.e. when
+//! ‖x_k − x_j‖ ≤ d_min ξ^(−1/p), d_min the distance to the nearest source: one nearest-neighbour
+//! and one radius query in a k-d tree per row, so the build costs O(N_v log N_b) instead of
+//! O(N_v N_b). A row with fewer than `min_entries` entries has its ξ halved until it has enough
+//! (or holds every source). Measuring ξ against the row maximum rather than the row sum (the
+//! thesis's normalised weight) is what makes the radius known before the row is formed; the
+//! sum-normalised weight of a kept entry is at most its max-normalised one. A target that
+//! coincides with a source (closer than 10⁻¹² of the sources' extent) takes that source's
+//! value exactly. Rows are built in parallel (rayon) and stored as CSR; applying the operator
+//! is a parallel sparse product.
+
+use super::DeformError;
+use glam::DVec3;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
+
+/// Parameters of the SIDW operator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct SidwParams {
+    /// Kernel exponent p (> 0); larger values localise the influence of each source. Default 3.
+    pub exponent: f64,
+    /// Relative weight threshold ξ in (0, 1]; entries below ξ times the row's largest weight are
+    /// dropped. Default 10⁻³.
+    pub threshold: f64,
+    /// Minimum number of entries per row (ξ is halved until it is reached). Default 8.
+    pub min_entries: usize,
+}
+
+impl Default for SidwParams {
+    fn default() -> Self {
+        SidwParams { exponent: 3.0, threshold: 1e-3, min_entries: 8 }
+    }
+}
+
+impl SidwParams {
+    /// Parameters with the given exponent p, threshold ξ and minimum row length.
+    pub fn new(exponent: f64, threshold: f64, min_entries: usize) -> Self {
+        SidwParams { exponent, threshold, min_entries }
+    }
+}
+
+/// The sparse interpolation operator from source to target points (CSR, rows sum to 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SidwOperator {
+    row_ptr: Vec<usize>,
+    cols: Vec<u32>,
+    vals: Vec<f64>,
+    n_sources: usize,
+}
+
+/// Most ξ halvings per row (ξ · 2⁻⁶⁰ is far below any weight ratio that matters).
+const MAX_HALVINGS: usize = 60;
+
+impl SidwOperator {
+    /// Builds the operator from `sources` to `targets` (m).
+    pub fn new(targets: &[DVec3], sources: &[DVec3], params: SidwParams) -> Result<Self, DeformError> {
+        let SidwParams { exponent: p, threshold: xi0, min_entries } = params;
+        if !(p.is_finite() && p > 0.0) {
+            return Err(DeformError::Input(format!("SIDW exponent p must be > 0, got {p}")));
+        }
+        if !(xi0 > 0.0 && xi0 <= 1.0) {
+            return Err(DeformError::Input(format!("SIDW threshold ξ must be in (0, 1], got {xi0}")));
+        }
+        if sources.is_empty() {
+            return Err(DeformError::Input("SIDW needs at least one source point".into()));
+        }
+        if sources.len() > u32::MAX as usize {
+            return Err(DeformError::Input(format!("{} SIDW sources exceed the index range", sources.len())));
+        }
+        if let Some(j) = sources.iter().chain(targets).position(|x| !x.is_finite()) {
+            return Err(DeformError::Input(format!("SIDW point {j} is not finite")));
+        }
+        let coords: Vec<[f64; 3]> = sources.iter().map(|x| x.to_array()).collect();
+        let tree = ImmutableKdTree::<f64, 3>::new_from_slice(&coords)
+            .map_err(|e| DeformError::Input(format!("k-d tree of the SIDW sources: {e:?}")))?;
+        let (lo, hi) = sources.iter().fold((sources[0], sources[0]), |(lo, hi), x| (lo.min(*x), hi.max(*x)));
+        let coincide = 1e-12 * (hi - lo).length().max(f64::MIN_POSITIVE);
+        let want = min_entries.clamp(1, sources.len());
+        let rows: Vec<Vec<(u32, f64)>> = targets
+            .par_iter()
+            .map(|x| {
+                let q = x.to_array();
+                let near = tree.query(&q).nearest_one::<SquaredEuclidean<f64>>().execute();
+                let d_min = near.distance.sqrt();
+                if d_min <= coincide {
+                    return vec![(near.item, 1.0)];
+                }
+                let mut xi = xi0;
+                let mut found = Vec::new();
+                for _ in 0..=MAX_HALVINGS {
+                    let r = d_min * xi.powf(-1.0 / p);
+                    found = tree.query(&q).within::<SquaredEuclidean<f64>>(r * r).execute();
+                    if found.len() >= want {
+                        break;
+                    }
+                    xi *= 0.5;
+                }
+                let mut row: Vec<(u32, f64)> =
+                    found.iter().map(|r| (r.item, (d_min * d_min / r.distance).powf(0.5 * p))).collect();
+                let sum: f64 = row.iter().map(|e| e.1).sum();
+                for e in &mut row {
+                    e.1 /= sum;
+                }
+                row.sort_unstable_by_key(|e| e.0);
+                row
+            })
+            .collect();
+        let mut row_ptr = Vec::with_capacity(targets.len() + 1);
+        row_ptr.push(0);
+        let nnz: usize = rows.iter().map(Vec::len).sum();
+        let mut cols = Vec::with_capacity(nnz);
+        let mut vals = Vec::with_capacity(nnz);
+        for row in rows {
+            for (c, v) in row {
+                cols.push(c);
+                vals.push(v);
+            }
+            row_ptr.push(cols.len());
+        }
+        Ok(SidwOperator { row_ptr, cols, vals, n_sources: sources.len() })
+    }
+
+    /// Number of target points (rows).
+    pub fn n_targets(&self) -> usize {
+        self.row_ptr.len() - 1
+    }
+
+    /// Number of source points (columns).
+    pub fn n_sources(&self) -> usize {
+        self.n_sources
+    }
+
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.vals.len()
+    }
+
+    /// Entries (source index, weight) of row `k`.
+    pub fn row(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let r = self.row_ptr[k]..self.row_ptr[k + 1];
+        self.cols[r.clone()].iter().map(|&c| c as usize).zip(self.vals[r].iter().copied())
+    }
+
+    /// The interpolated values Σ_j W_kj v_j at the targets (parallel sparse product).
+    pub fn apply(&self, values: &[DVec3]) -> Result<Vec<DVec3>, DeformError> {
+        if values.len() != self.n_sources {
+            return Err(DeformError::Input(format!(
+                "{} source values for {} SIDW sources",
+                values.len(),
+                self.n_sources
+            )));
+        }
+        Ok((0..self.n_targets()).into_par_iter().map(|k| self.row(k).map(|(j, w)| values[j] * w).sum()).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(n: usize, scale: f64, offset: f64) -> Vec<DVec3> {
+        let mut v = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    v.push(DVec3::new(i as f64, j as f64, k as f64) * scale + DVec3::splat(offset));
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn rows_match_the_dense_kernel_above_the_threshold() {
+        let sources = grid(6, 0.2, 0.0);
+        let targets = grid(5, 0.23, 0.05);
+        let params = SidwParams::new(3.0, 0.05, 4);
+        let op = SidwOperator::new(&targets, &sources, params).unwrap();
+        assert!(op.nnz() < targets.len() * sources.len() / 4, "sparse: {} entries", op.nnz());
+        for (k, x) in targets.iter().enumerate() {
+            let d: Vec<f64> = sources.iter().map(|s| (*s - *x).length()).collect();
+            let w: Vec<f64> = d.iter().map(|d| d.powf(-3.0)).collect();
+            let w_max = w.iter().copied().fold(0.0, f64::max);
+            let row: Vec<(usize, f64)> = op.row(k).collect();
+            assert!(row.len() >= 4);
+            let sum: f64 = row.iter().map(|e| e.1).sum();
+            assert!((sum - 1.0).abs() < 1e-14);
+            // With ξ never halved here, the kept entries are exactly those with w ≥ ξ w_max
+            // (the dense kernel renormalised over them).
+            let kept: Vec<usize> = (0..sources.len()).filter(|&j| w[j] >= 0.05 * w_max * (1.0 - 1e-12)).collect();
+            if kept.len() >= 4 {
+                assert_eq!(row.iter().map(|e| e.0).collect::<Vec<_>>(), kept, "row {k}");
+                let total: f64 = kept.iter().map(|&j| w[j]).sum();
+                for &(j, v) in &row {
+                    assert!((v - w[j] / total).abs() < 1e-14);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn constants_are_reproduced_sources_exactly_and_short_rows_extended() {
+        let sources = grid(4, 1.0, 0.0);
+        let mut targets = grid(3, 1.1, 0.2);
+        targets.push(sources[5]);
+        // ξ = 1 keeps only the nearest entries; the minimum row length forces halvings.
+        let op = SidwOperator::new(&targets, &sources, SidwParams::new(2.0, 1.0, 10)).unwrap();
+        let values = vec![DVec3::new(1.0, -2.0, 3.0); sources.len()];
+        for v in op.apply(&values).unwrap() {
+            assert!((v - values[0]).length() < 1e-14);
+        }
+        let last = op.n_targets() - 1;
+        assert_eq!(op.row(last).collect::<Vec<_>>(), vec![(5, 1.0)]);
+        assert!((0..last).all(|k| op.row(k).count() >= 10));
+        assert!(SidwOperator::new(&targets, &sources, SidwParams::new(-1.0, 0.1, 4)).is_err());
+        assert!(SidwOperator::new(&targets, &[], SidwParams::default()).is_err());
+        assert!(op.apply(&values[1..]).is_err());
+    }
+}
