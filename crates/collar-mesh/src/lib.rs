@@ -9,6 +9,8 @@
 //! - [`generate`]: structured test and demonstration meshes of a box (hexahedra, tetrahedra, mixed);
 //! - [`geometry`]: face area vectors and centres, cell volumes and centroids, wall distance;
 //! - [`renumber`]: reverse Cuthill–McKee cell ordering and the bandwidth it reduces;
+//! - [`io`]: readers for Gmsh MSH 2.2/4.1, SU2 and OpenFOAM polyMesh, writers for VTK XML
+//!   (.vtu), SU2 and polyMesh;
 //! - [`quality`]: non-orthogonality, skewness, aspect ratio, scaled Jacobian, the tetrahedral
 //!   shape measures ρ, γ, η, inverted-cell detection and histograms;
 //! - [`deform`]: the hierarchical mesh deformation (weighted-least-squares rigid + linear
@@ -23,6 +25,7 @@ pub mod deform;
 pub mod error;
 pub mod generate;
 pub mod geometry;
+pub mod io;
 pub mod mesh;
 pub mod quality;
 pub mod renumber;
