@@ -11,8 +11,10 @@
 //! thesis's normalised weight) is what makes the radius known before the row is formed; the
 //! sum-normalised weight of a kept entry is at most its max-normalised one. A target that
 //! coincides with a source (closer than 10⁻¹² of the sources' extent) takes that source's
-//! value exactly. Rows are built in parallel (rayon) and stored as CSR; applying the operator
-//! is a parallel sparse product.
+//! value exactly. A row keeps at most `max_entries` entries (the nearest ones): without sources
+//! near a far-away target (no fixed far-field patch), every source lies within the radius and
+//! rows would otherwise hold all of them. Rows are built in parallel (rayon) and stored as CSR;
+//! applying the operator is a parallel sparse product.
 
 use super::DeformError;
 use glam::DVec3;
@@ -30,18 +32,26 @@ pub struct SidwParams {
     pub threshold: f64,
     /// Minimum number of entries per row (ξ is halved until it is reached). Default 8.
     pub min_entries: usize,
+    /// Maximum number of entries per row (the nearest are kept). Default 64.
+    pub max_entries: usize,
 }
 
 impl Default for SidwParams {
     fn default() -> Self {
-        SidwParams { exponent: 3.0, threshold: 1e-3, min_entries: 8 }
+        SidwParams { exponent: 3.0, threshold: 1e-3, min_entries: 8, max_entries: 64 }
     }
 }
 
 impl SidwParams {
-    /// Parameters with the given exponent p, threshold ξ and minimum row length.
+    /// Parameters with the given exponent p, threshold ξ and minimum row length (and the
+    /// default maximum row length).
     pub fn new(exponent: f64, threshold: f64, min_entries: usize) -> Self {
-        SidwParams { exponent, threshold, min_entries }
+        SidwParams { exponent, threshold, min_entries, ..Self::default() }
+    }
+
+    /// The same parameters with at most `max_entries` entries per row.
+    pub fn with_max_entries(self, max_entries: usize) -> Self {
+        SidwParams { max_entries, ..self }
     }
 }
 
@@ -60,7 +70,12 @@ const MAX_HALVINGS: usize = 60;
 impl SidwOperator {
     /// Builds the operator from `sources` to `targets` (m).
     pub fn new(targets: &[DVec3], sources: &[DVec3], params: SidwParams) -> Result<Self, DeformError> {
-        let SidwParams { exponent: p, threshold: xi0, min_entries } = params;
+        let SidwParams { exponent: p, threshold: xi0, min_entries, max_entries } = params;
+        if max_entries == 0 || max_entries < min_entries {
+            return Err(DeformError::Input(format!(
+                "SIDW needs 1 ≤ min_entries ≤ max_entries, got {min_entries} and {max_entries}"
+            )));
+        }
         if !(p.is_finite() && p > 0.0) {
             return Err(DeformError::Input(format!("SIDW exponent p must be > 0, got {p}")));
         }
@@ -82,6 +97,8 @@ impl SidwOperator {
         let (lo, hi) = sources.iter().fold((sources[0], sources[0]), |(lo, hi), x| (lo.min(*x), hi.max(*x)));
         let coincide = 1e-12 * (hi - lo).length().max(f64::MIN_POSITIVE);
         let want = min_entries.clamp(1, sources.len());
+        let want_nz = std::num::NonZero::new(want).unwrap_or(std::num::NonZero::<usize>::MIN);
+        let cap = std::num::NonZero::new(max_entries.min(sources.len())).unwrap_or(std::num::NonZero::<usize>::MIN);
         let rows: Vec<Vec<(u32, f64)>> = targets
             .par_iter()
             .map(|x| {
@@ -91,16 +108,22 @@ impl SidwOperator {
                 if d_min <= coincide {
                     return vec![(near.item, 1.0)];
                 }
+                // The ξ that halving would reach: the first ξ₀ 2^(−k) whose radius d_min ξ^(−1/p)
+                // holds the `want` nearest sources, i.e. ξ ≤ (d_min / d_want)^p.
                 let mut xi = xi0;
-                let mut found = Vec::new();
-                for _ in 0..=MAX_HALVINGS {
-                    let r = d_min * xi.powf(-1.0 / p);
-                    found = tree.query(&q).within::<SquaredEuclidean<f64>>(r * r).execute();
-                    if found.len() >= want {
-                        break;
+                if want > 1 {
+                    let nearest = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(want_nz).execute();
+                    let d_want = nearest.last().map_or(d_min, |r| r.distance.sqrt());
+                    let needed = (d_min / d_want).powf(p);
+                    let mut halvings = 0;
+                    while xi > needed && halvings < MAX_HALVINGS {
+                        xi *= 0.5;
+                        halvings += 1;
                     }
-                    xi *= 0.5;
                 }
+                // A hair of slack so that round-off in r cannot lose the want-th source.
+                let r = d_min * xi.powf(-1.0 / p) * (1.0 + 1e-12);
+                let found = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(cap).within(r * r).execute();
                 let mut row: Vec<(u32, f64)> =
                     found.iter().map(|r| (r.item, (d_min * d_min / r.distance).powf(0.5 * p))).collect();
                 let sum: f64 = row.iter().map(|e| e.1).sum();
@@ -220,6 +243,10 @@ mod tests {
         assert!((0..last).all(|k| op.row(k).count() >= 10));
         assert!(SidwOperator::new(&targets, &sources, SidwParams::new(-1.0, 0.1, 4)).is_err());
         assert!(SidwOperator::new(&targets, &[], SidwParams::default()).is_err());
+        assert!(SidwOperator::new(&targets, &sources, SidwParams::new(2.0, 0.1, 8).with_max_entries(4)).is_err());
+        // The cap keeps the nearest entries only.
+        let capped = SidwOperator::new(&targets, &sources, SidwParams::new(0.5, 1e-6, 2).with_max_entries(5)).unwrap();
+        assert!((0..last).all(|k| capped.row(k).count() == 5));
         assert!(op.apply(&values[1..]).is_err());
     }
 }

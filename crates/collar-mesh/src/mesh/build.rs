@@ -5,6 +5,7 @@ use crate::error::MeshError;
 use crate::geometry::signed_volume;
 use glam::DVec3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Cells given by shape and vertex list (VTK/Gmsh order), stored compactly.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -91,6 +92,35 @@ pub const DEFAULT_PATCH: &str = "defaultFaces";
 
 type FaceKey = [usize; 4];
 
+/// The multiply-rotate hash of rustc's FxHasher: several times faster than SipHash on the face
+/// keys (vertex indices, not attacker-controlled in a way that matters for a mesh build).
+#[derive(Default)]
+struct FxHasher(u64);
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+    }
+
+    fn write_u64(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_usize(&mut self, w: usize) {
+        self.write_u64(w as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type FaceIndex = HashMap<FaceKey, usize, BuildHasherDefault<FxHasher>>;
+
 fn face_key(v: &[usize]) -> Option<FaceKey> {
     if v.len() < 3 || v.len() > 4 {
         return None;
@@ -141,7 +171,7 @@ impl Mesh {
         cell_offsets.push(0);
         let mut cell_vertices = Vec::with_capacity(cells.vertices.len());
         let mut faces: Vec<FaceRec> = Vec::new();
-        let mut index: HashMap<FaceKey, usize> = HashMap::with_capacity(cells.vertices.len() / 2);
+        let mut index: FaceIndex = FaceIndex::with_capacity_and_hasher(cells.vertices.len() / 2, Default::default());
         for c in 0..n_cells {
             let (shape, verts) = cells.get(c);
             let Some(nv) = shape.n_vertices() else {
