@@ -103,27 +103,26 @@ impl SidwOperator {
             .par_iter()
             .map(|x| {
                 let q = x.to_array();
-                let near = tree.query(&q).nearest_one::<SquaredEuclidean<f64>>().execute();
-                let d_min = near.distance.sqrt();
+                // The `want` nearest sources give d_min and the ξ that halving would reach: the
+                // first ξ₀ 2^(−k) whose radius d_min ξ^(−1/p) holds them, ξ ≤ (d_min / d_want)^p.
+                let nearest = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(want_nz).execute();
+                let (Some(first), Some(last)) = (nearest.first(), nearest.last()) else {
+                    return Vec::new();
+                };
+                let d_min = first.distance.sqrt();
                 if d_min <= coincide {
-                    return vec![(near.item, 1.0)];
+                    return vec![(first.item, 1.0)];
                 }
-                // The ξ that halving would reach: the first ξ₀ 2^(−k) whose radius d_min ξ^(−1/p)
-                // holds the `want` nearest sources, i.e. ξ ≤ (d_min / d_want)^p.
+                let needed = (d_min / last.distance.sqrt()).powf(p);
                 let mut xi = xi0;
-                if want > 1 {
-                    let nearest = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(want_nz).execute();
-                    let d_want = nearest.last().map_or(d_min, |r| r.distance.sqrt());
-                    let needed = (d_min / d_want).powf(p);
-                    let mut halvings = 0;
-                    while xi > needed && halvings < MAX_HALVINGS {
-                        xi *= 0.5;
-                        halvings += 1;
-                    }
+                let mut halvings = 0;
+                while xi > needed && halvings < MAX_HALVINGS {
+                    xi *= 0.5;
+                    halvings += 1;
                 }
                 // A hair of slack so that round-off in r cannot lose the want-th source.
                 let r = d_min * xi.powf(-1.0 / p) * (1.0 + 1e-12);
-                let found = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(cap).within(r * r).execute();
+                let found = tree.query(&q).nearest_n::<SquaredEuclidean<f64>>(cap).within(r * r).unsorted().execute();
                 let mut row: Vec<(u32, f64)> =
                     found.iter().map(|r| (r.item, (d_min * d_min / r.distance).powf(0.5 * p))).collect();
                 let sum: f64 = row.iter().map(|e| e.1).sum();
