@@ -242,3 +242,53 @@ fn openfoam_errors_name_file_and_line() {
     let e = read_openfoam(&d).unwrap_err();
     assert!(matches!(&e, MeshIoError::Io { path, .. } if path.ends_with("neighbour")), "{e}");
 }
+
+fn lcg(seed: u64) -> impl FnMut() -> usize {
+    let mut s = seed;
+    move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 33) as usize
+    }
+}
+
+fn corrupt(good: &[u8], next: &mut impl FnMut() -> usize) -> Vec<u8> {
+    let mut bad = good.to_vec();
+    for _ in 0..1 + next() % 4 {
+        let i = next() % bad.len();
+        bad[i] = b"9 (){};-x\n\xff0"[next() % 12];
+    }
+    if next() % 6 == 0 {
+        bad.truncate(next() % bad.len());
+    }
+    bad
+}
+
+/// Random corruption of SU2 and polyMesh files gives errors, never a panic or a runaway
+/// allocation.
+#[test]
+fn random_corruption_of_su2_and_polymesh_never_panics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mesh = box_mesh([2, 2, 1], DVec3::ZERO, DVec3::ONE, BoxCells::Mixed).unwrap();
+    let su2 = tmp.path().join("m.su2");
+    write_su2(&su2, &mesh).unwrap();
+    let good = std::fs::read(&su2).unwrap();
+    let mut next = lcg(99);
+    for _ in 0..300 {
+        let _ = parse_su2(&corrupt(&good, &mut next), Path::new("m.su2"));
+    }
+    let d = foam_dir(&tmp.path().join("foam"));
+    let files = ["points", "faces", "owner", "neighbour", "boundary"];
+    let originals: Vec<Vec<u8>> = files.iter().map(|f| std::fs::read(d.join(f)).unwrap()).collect();
+    let mut ok = 0;
+    for k in 0..200 {
+        let i = k % files.len();
+        std::fs::write(d.join(files[i]), corrupt(&originals[i], &mut next)).unwrap();
+        ok += usize::from(read_openfoam(&d).is_ok());
+        std::fs::write(d.join(files[i]), &originals[i]).unwrap();
+    }
+    assert!(ok < 200);
+    // A uniform list cannot claim more entries than there are faces.
+    edit(&d.join("owner"), "20\n(", "20000000000000{0} //");
+    let e = read_openfoam(&d).unwrap_err().to_string();
+    assert!(e.contains("a uniform list of 20000000000000 labels where at most 20 can be"), "{e}");
+}

@@ -116,6 +116,15 @@ pub fn parse_gmsh(data: &[u8], path: &Path) -> Result<Mesh, MeshIoError> {
                 }
                 elements(&mut c, &mut p, v)?
             }
+            ("PartitionedEntities", _) => {
+                return Err(MeshIoError::Unsupported {
+                    path: path.to_path_buf(),
+                    what: format!(
+                        "partitioned mesh ($PartitionedEntities at line {}); save it unpartitioned",
+                        c.line_of(at)
+                    ),
+                });
+            }
             ("Nodes" | "Elements" | "Entities", None) => {
                 return Err(c.err_line(at, format!("${name} before $MeshFormat")));
             }

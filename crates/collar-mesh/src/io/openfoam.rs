@@ -234,6 +234,7 @@ fn list<'a, T>(
     lx: &mut Lexer<'a>,
     what: &str,
     min_bytes: usize,
+    uniform_limit: usize,
     mut item: impl FnMut(&mut Lexer<'a>) -> Result<T, MeshIoError>,
 ) -> Result<Vec<T>, MeshIoError>
 where
@@ -255,6 +256,9 @@ where
     };
     if let Some(n) = count {
         if let Some((Tok::Punct(b'{'), _)) = lx.peek()? {
+            if n > uniform_limit {
+                return Err(lx.err(line, format!("a uniform list of {n} {what} where at most {uniform_limit} can be")));
+            }
             lx.next()?;
             let v = item(lx)?;
             lx.punct(b'}')?;
@@ -304,15 +308,16 @@ fn read_file(dir: &Path, name: &str) -> Result<(PathBuf, Vec<u8>), MeshIoError> 
     }
 }
 
-fn label_list(dir: &Path, name: &str) -> Result<Vec<usize>, MeshIoError> {
+/// A labelList file of at most `limit` entries.
+fn label_list(dir: &Path, name: &str, limit: usize) -> Result<Vec<usize>, MeshIoError> {
     let (path, data) = read_file(dir, name)?;
     let mut lx = Lexer::new(&data, &path);
     header(&mut lx)?;
-    list(&mut lx, "labels", 2, |lx| lx.label("a label"))
+    list(&mut lx, "labels", 2, limit, |lx| lx.label("a label"))
 }
 
 fn face_item(lx: &mut Lexer) -> Result<Vec<usize>, MeshIoError> {
-    list(lx, "face vertices", 2, |lx| lx.label("a vertex label"))
+    list(lx, "face vertices", 2, 0, |lx| lx.label("a vertex label"))
 }
 
 /// Reads an OpenFOAM polyMesh folder (`…/constant/polyMesh`, or a case folder holding one).
@@ -322,7 +327,8 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
     let (path, data) = read_file(&dir, "points")?;
     let mut lx = Lexer::new(&data, &path);
     header(&mut lx)?;
-    let points = list(&mut lx, "points", 7, |lx| {
+    let limit = lx.remaining();
+    let points = list(&mut lx, "points", 7, limit, |lx| {
         lx.punct(b'(')?;
         let x = DVec3::new(lx.scalar("x")?, lx.scalar("y")?, lx.scalar("z")?);
         lx.punct(b')')?;
@@ -332,9 +338,9 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
     let mut lx = Lexer::new(&data, &path);
     let (_, class) = header(&mut lx)?;
     let faces = if class == "faceCompactList" {
-        let offsets = list(&mut lx, "face offsets", 2, |lx| lx.label("a face offset"))?;
+        let offsets = list(&mut lx, "face offsets", 2, 0, |lx| lx.label("a face offset"))?;
         let line = lx.line;
-        let verts = list(&mut lx, "face vertices", 2, |lx| lx.label("a vertex label"))?;
+        let verts = list(&mut lx, "face vertices", 2, 0, |lx| lx.label("a vertex label"))?;
         let mut faces = Vec::with_capacity(offsets.len().saturating_sub(1));
         for w in offsets.windows(2) {
             if w[0] > w[1] || w[1] > verts.len() {
@@ -346,14 +352,14 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
         }
         faces
     } else {
-        list(&mut lx, "faces", 4, face_item)?
+        list(&mut lx, "faces", 4, 0, face_item)?
     };
-    let owner = label_list(&dir, "owner")?;
-    let neighbour = label_list(&dir, "neighbour")?;
+    let owner = label_list(&dir, "owner", faces.len())?;
+    let neighbour = label_list(&dir, "neighbour", faces.len())?;
     let (path, data) = read_file(&dir, "boundary")?;
     let mut lx = Lexer::new(&data, &path);
     header(&mut lx)?;
-    let patches = list(&mut lx, "patches", 8, |lx| {
+    let patches = list(&mut lx, "patches", 8, 0, |lx| {
         let (name, line) = match lx.need("a patch name")? {
             (Tok::Word(w) | Tok::Str(w), line) => (w.to_string(), line),
             (t, line) => return Err(lx.err(line, format!("expected a patch name, found {}", show(t)))),

@@ -116,6 +116,15 @@ impl Mesh {
                 }
             }
         }
+        // Every cell has at least four faces and a face bounds at most two cells, so a cell
+        // label ≥ n_faces is corrupt (and must not size an allocation).
+        if let Some((f, &c)) = owner.iter().chain(&neighbour).enumerate().find(|(_, c)| **c >= n_faces) {
+            let (list, face) = if f < n_faces { ("owner", f) } else { ("neighbour", f - n_faces) };
+            return Err(MeshError::Face {
+                face,
+                reason: format!("{list} cell {c} is out of range (a mesh of {n_faces} faces has fewer cells)"),
+            });
+        }
         let n_cells = owner.iter().chain(&neighbour).map(|&c| c + 1).max().unwrap_or(0);
         for (f, (&o, &n)) in owner.iter().zip(&neighbour).enumerate() {
             if o == n {
@@ -529,6 +538,11 @@ mod tests {
         let e =
             Mesh::from_faces(m.points().to_vec(), faces.clone(), owner.clone(), neighbour.clone(), short).unwrap_err();
         assert!(e.to_string().contains("patches cover faces"), "{e}");
+        let mut huge = owner.clone();
+        huge[3] = usize::MAX / 2;
+        let e =
+            Mesh::from_faces(m.points().to_vec(), faces.clone(), huge, neighbour.clone(), patches.clone()).unwrap_err();
+        assert!(e.to_string().contains("owner cell 9223372036854775807 is out of range"), "{e}");
         let mut bad = faces;
         bad[0][1] = 10_000;
         let e = Mesh::from_faces(m.points().to_vec(), bad, owner, neighbour, patches).unwrap_err();
