@@ -211,12 +211,13 @@ impl Mesh {
                 }
                 let len = lf.len();
                 let key = face_key(&fv[..len]).expect("standard faces have 3 or 4 vertices");
-                match index.get(&key) {
-                    None => {
-                        index.insert(key, faces.len());
+                match index.entry(key) {
+                    std::collections::hash_map::Entry::Vacant(slot) => {
+                        slot.insert(faces.len());
                         faces.push(FaceRec { vertices: fv, len, owner: c, neighbour: None });
                     }
-                    Some(&f) => {
+                    std::collections::hash_map::Entry::Occupied(slot) => {
+                        let f = *slot.get();
                         let rec = &mut faces[f];
                         if let Some(other) = rec.neighbour {
                             return Err(MeshError::Face {

@@ -11,8 +11,8 @@ mod build;
 mod extrude;
 mod shape;
 
-pub use build::{BoundaryList, CellList};
-pub use extrude::Mesh2d;
+pub use build::{BoundaryList, CellList, DEFAULT_PATCH};
+pub use extrude::{BACK_PATCH, FRONT_PATCH, Mesh2d};
 pub use shape::CellShape;
 
 use crate::error::MeshError;
