@@ -288,6 +288,29 @@ mod tests {
         assert!(e.to_string().contains("patch index 99"));
     }
 
+    /// An affine wall motion (stretch, shear, translation) is carried exactly by level (a) alone.
+    #[test]
+    fn an_affine_wall_motion_is_carried_by_the_linear_level() {
+        let mesh = cavity_mesh(BoxCells::Mixed);
+        let wall = mesh.patch_index("cavity").unwrap();
+        let t =
+            DMat3::from_cols(DVec3::new(0.1, 0.02, 0.0), DVec3::new(-0.05, 0.0, 0.03), DVec3::new(0.0, 0.01, -0.08));
+        let s = DVec3::new(0.01, 0.2, -0.1);
+        let def = HierarchicalDeformer::new(
+            &mesh,
+            &[wall],
+            &[],
+            &DeformParams::new(DeformMode::Linear, SidwParams::default()),
+        )
+        .unwrap();
+        assert!(def.sidw().is_none());
+        let wall_dx: Vec<DVec3> = def.wall_nodes().iter().map(|&v| s + t * mesh.points()[v]).collect();
+        let out = def.deform(&wall_dx).unwrap();
+        for (x, d) in mesh.points().iter().zip(&out.displacements) {
+            assert!((*d - (s + t * *x)).length() < 1e-15);
+        }
+    }
+
     #[test]
     fn lumped_weights_sum_to_the_wall_area() {
         let mesh = cavity_mesh(BoxCells::Mixed);
