@@ -13,6 +13,7 @@
 //!   (.vtu), SU2 and polyMesh;
 //! - [`quality`]: non-orthogonality, skewness, aspect ratio, scaled Jacobian, the tetrahedral
 //!   shape measures ρ, γ, η, inverted-cell detection and histograms;
+//! - [`dgcl`]: swept face volumes and DGCL-compliant face volume fluxes (implicit Euler, BDF2);
 //! - [`deform`]: the hierarchical mesh deformation (weighted-least-squares rigid + linear
 //!   motion of the walls, sparse inverse-distance weighting of the residual).
 //!
@@ -22,6 +23,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod deform;
+pub mod dgcl;
 pub mod error;
 pub mod generate;
 pub mod geometry;
