@@ -205,6 +205,25 @@ fn openfoam_errors_name_file_and_line() {
     let m = read_openfoam(&d).unwrap();
     assert_eq!(m.n_cells(), 4);
 
+    // faceCompactList (offsets, then vertices) and an uncounted neighbour list.
+    let reference = read_openfoam(&d).unwrap();
+    let faces: Vec<Vec<usize>> = (0..reference.n_faces()).map(|f| reference.face(f).to_vec()).collect();
+    let mut offsets = vec![0];
+    for f in &faces {
+        offsets.push(offsets.last().unwrap() + f.len());
+    }
+    let list =
+        |v: &[usize]| format!("{}\n({})\n", v.len(), v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" "));
+    let compact = format!(
+        "FoamFile {{ version 2.0; format ascii; class faceCompactList; object faces; }}\n{}{}",
+        list(&offsets),
+        list(&faces.concat())
+    );
+    std::fs::write(d.join("faces"), compact).unwrap();
+    let nb: Vec<String> = reference.neighbour().iter().map(|x| x.to_string()).collect();
+    std::fs::write(d.join("neighbour"), format!("FoamFile {{ class labelList; }}\n(\n{}\n)\n", nb.join("\n"))).unwrap();
+    assert_eq!(read_openfoam(&d).unwrap(), reference);
+
     let d = foam_dir(&tmp.path().join("1"));
     edit(&d.join("points"), "18\n(", "18000000000\n(");
     let e = read_openfoam(&d).unwrap_err().to_string();
