@@ -7,11 +7,13 @@
 //! weighting ([`sidw`]). A rigid motion of the walls, however large, is carried by (a) exactly,
 //! so the mesh moves rigidly and its quality is unchanged. Nodes of "fixed" patches (far field)
 //! take a zero residual: they follow the rigid + linear motion in mode (a)+(b) and stay where
-//! they are when only (b) is used.
+//! they are when only (b) is used. [`laplace`] is the Laplacian-smoothing baseline.
 
+pub mod laplace;
 pub mod sidw;
 pub mod wls;
 
+pub use laplace::{Diffusivity, LaplaceDeformer, LaplaceParams, LaplaceResult};
 pub use sidw::{SidwOperator, SidwParams};
 pub use wls::{LinearMotion, WlsOperator, polar_rotation, rotation_matrix, rotation_vector};
 
@@ -30,6 +32,18 @@ pub enum DeformError {
     /// The wall geometry does not determine the requested motion.
     #[error("mesh deformation: {0}")]
     Degenerate(String),
+    /// An iterative solver stopped before reaching its tolerance.
+    #[error("mesh deformation: {what} did not converge in {iterations} iterations (relative residual {residual:.3e})")]
+    NotConverged {
+        /// The solver and what it solved.
+        what: String,
+        /// Iterations done.
+        iterations: usize,
+        /// Final relative residual.
+        residual: f64,
+        /// Relative residual every 100 iterations.
+        history: Vec<f64>,
+    },
 }
 
 /// Wall nodes of the given patches (sorted) and their weights: each face's area (m²) lumped
