@@ -7,7 +7,12 @@
 //! weighting ([`sidw`]). A rigid motion of the walls, however large, is carried by (a) exactly,
 //! so the mesh moves rigidly and its quality is unchanged. Nodes of "fixed" patches (far field)
 //! take a zero residual: they follow the rigid + linear motion in mode (a)+(b) and stay where
-//! they are when only (b) is used. [`laplace`] is the Laplacian-smoothing baseline.
+//! they are when only (b) is used. Nodes of "transpiration" patches (e.g. a deflected control
+//! surface whose gaps a mesh cannot follow) enter the least-squares fit like wall nodes, but
+//! the mesh carries only the rigid + linear part there; the rest, Δx_j − (mesh displacement), is
+//! returned ([`Deformation::transpiration`]) as the boundary displacement for transpiration
+//! boundary conditions, and [`transpiration_velocity`] differences it in time. [`laplace`] is the
+//! Laplacian-smoothing baseline.
 
 pub mod laplace;
 pub mod sidw;
@@ -108,6 +113,18 @@ pub struct Deformation {
     pub displacements: Vec<DVec3>,
     /// The identified rigid + linear motion (`None` in [`DeformMode::Sidw`]).
     pub motion: Option<LinearMotion>,
+    /// The displacement (m) the mesh does not carry at each transpiration node (in the order of
+    /// [`HierarchicalDeformer::transpiration_nodes`]): prescribed minus mesh displacement.
+    pub transpiration: Vec<DVec3>,
+}
+
+/// Transpiration velocities (m/s) from the uncarried displacements of two consecutive steps
+/// `dt` (s) apart (first-order difference); `None` if the lengths differ or dt ≤ 0.
+pub fn transpiration_velocity(previous: &Deformation, next: &Deformation, dt: f64) -> Option<Vec<DVec3>> {
+    if previous.transpiration.len() != next.transpiration.len() || !(dt > 0.0) {
+        return None;
+    }
+    Some(previous.transpiration.iter().zip(&next.transpiration).map(|(a, b)| (*b - *a) / dt).collect())
 }
 
 /// The hierarchical deformation operator of a mesh, built once for its reference configuration.
@@ -116,6 +133,8 @@ pub struct HierarchicalDeformer {
     mode: DeformMode,
     reference: Vec<DVec3>,
     wall_nodes: Vec<usize>,
+    /// Positions in `wall_nodes` of the nodes the mesh does not follow beyond (a).
+    transpiration: Vec<usize>,
     n_fixed: usize,
     wls: Option<WlsOperator>,
     sidw: Option<SidwOperator>,
@@ -125,11 +144,29 @@ impl HierarchicalDeformer {
     /// The operator for `mesh` in its current configuration with wall patches `walls` (whose
     /// displacements are prescribed) and fixed patches `fixed` (zero residual).
     pub fn new(mesh: &Mesh, walls: &[usize], fixed: &[usize], params: &DeformParams) -> Result<Self, DeformError> {
+        Self::with_transpiration(mesh, walls, &[], fixed, params)
+    }
+
+    /// Like [`Self::new`], with transpiration patches: their displacements are prescribed and
+    /// enter the least-squares fit, but the mesh follows them only with the rigid + linear part
+    /// (a node shared with a wall patch counts as wall; a node shared between a prescribed patch
+    /// and a fixed one is prescribed).
+    pub fn with_transpiration(
+        mesh: &Mesh,
+        walls: &[usize],
+        transpiration: &[usize],
+        fixed: &[usize],
+        params: &DeformParams,
+    ) -> Result<Self, DeformError> {
         let n_patches = mesh.patches().len();
-        if let Some(&p) = walls.iter().chain(fixed).find(|&&p| p >= n_patches) {
+        if let Some(&p) = walls.iter().chain(transpiration).chain(fixed).find(|&&p| p >= n_patches) {
             return Err(DeformError::Input(format!("patch index {p} out of range ({n_patches} patches)")));
         }
-        let (wall_nodes, weights) = lumped_wall_weights(mesh, walls);
+        let solid: Vec<usize> = walls.iter().chain(transpiration).copied().collect();
+        let (wall_nodes, weights) = lumped_wall_weights(mesh, &solid);
+        let carried = mesh.patch_points(walls);
+        let transpiration: Vec<usize> =
+            (0..wall_nodes.len()).filter(|&i| carried.binary_search(&wall_nodes[i]).is_err()).collect();
         if wall_nodes.is_empty() {
             return Err(DeformError::Input("the wall patches have no faces".into()));
         }
@@ -153,15 +190,23 @@ impl HierarchicalDeformer {
             mode: params.mode,
             reference: pts.to_vec(),
             wall_nodes,
+            transpiration,
             n_fixed: fixed_nodes.len(),
             wls,
             sidw,
         })
     }
 
-    /// The wall nodes (mesh point indices, sorted) whose displacements [`Self::deform`] takes.
+    /// The wall nodes (mesh point indices, sorted; transpiration nodes included) whose
+    /// displacements [`Self::deform`] takes.
     pub fn wall_nodes(&self) -> &[usize] {
         &self.wall_nodes
+    }
+
+    /// The transpiration nodes (mesh point indices, sorted): the order of
+    /// [`Deformation::transpiration`].
+    pub fn transpiration_nodes(&self) -> Vec<usize> {
+        self.transpiration.iter().map(|&i| self.wall_nodes[i]).collect()
     }
 
     /// The SIDW operator, if the mode uses one.
@@ -191,17 +236,29 @@ impl HierarchicalDeformer {
                 }
                 None => wall_dx.to_vec(),
             };
+            for &i in &self.transpiration {
+                values[i] = DVec3::ZERO;
+            }
             values.extend(std::iter::repeat_n(DVec3::ZERO, self.n_fixed));
             let spread = sidw.apply(&values)?;
             for (d, s) in displacements.iter_mut().zip(spread) {
                 *d += s;
             }
         }
-        // Wall nodes take their prescribed displacement exactly.
-        for (&v, &d) in self.wall_nodes.iter().zip(wall_dx) {
-            displacements[v] = d;
+        // Carried wall nodes take their prescribed displacement exactly; transpiration nodes keep
+        // the mesh's and export the rest.
+        let mut is_transpiration = vec![false; self.wall_nodes.len()];
+        for &i in &self.transpiration {
+            is_transpiration[i] = true;
         }
-        Ok(Deformation { displacements, motion })
+        for (k, (&v, &d)) in self.wall_nodes.iter().zip(wall_dx).enumerate() {
+            if !is_transpiration[k] {
+                displacements[v] = d;
+            }
+        }
+        let transpiration =
+            self.transpiration.iter().map(|&i| wall_dx[i] - displacements[self.wall_nodes[i]]).collect();
+        Ok(Deformation { displacements, motion, transpiration })
     }
 
     /// The mode this operator was built for.
@@ -323,6 +380,53 @@ mod tests {
         for (x, d) in mesh.points().iter().zip(&out.displacements) {
             assert!((*d - (s + t * *x)).length() < 1e-15);
         }
+    }
+
+    /// A control surface deflected on top of a rigid motion: the mesh follows the rigid part on
+    /// the transpiration patch, the deflection is exported, and its time difference is the
+    /// transpiration velocity.
+    #[test]
+    fn transpiration_patches_export_what_the_mesh_does_not_carry() {
+        let mesh = cavity_mesh(BoxCells::Tetrahedra);
+        let wall = mesh.patch_index("cavity").unwrap();
+        let flap = mesh.patch_index("xmax").unwrap();
+        let far: Vec<usize> =
+            ["xmin", "ymin", "ymax", "zmin", "zmax"].iter().map(|p| mesh.patch_index(p).unwrap()).collect();
+        let def =
+            HierarchicalDeformer::with_transpiration(&mesh, &[wall], &[flap], &far, &DeformParams::default()).unwrap();
+        let tn = def.transpiration_nodes();
+        // Nodes shared with the fixed patches count as transpiration nodes (prescribed beats fixed).
+        assert_eq!(tn, mesh.patch_points(&[flap]));
+        let r = rotation_matrix(DVec3::new(0.0, 0.0, 0.2));
+        let step = |amp: f64| {
+            let dx: Vec<DVec3> = def
+                .wall_nodes()
+                .iter()
+                .map(|&v| {
+                    let x = mesh.points()[v];
+                    let bump = if tn.binary_search(&v).is_ok() {
+                        DVec3::new(0.0, 0.0, amp * (1.0 - x.y * x.y))
+                    } else {
+                        DVec3::ZERO
+                    };
+                    (r - DMat3::IDENTITY) * x + bump
+                })
+                .collect();
+            def.deform(&dx).unwrap()
+        };
+        let (a, b) = (step(0.01), step(0.02));
+        let m = b.motion.unwrap();
+        for (k, &v) in tn.iter().enumerate() {
+            let x = mesh.points()[v];
+            // The mesh carries the fitted linear motion there; the export is the rest.
+            assert!((b.displacements[v] - m.displacement(x)).length() < 1e-14);
+            let prescribed = (r - DMat3::IDENTITY) * x + DVec3::new(0.0, 0.0, 0.02 * (1.0 - x.y * x.y));
+            assert!((b.transpiration[k] - (prescribed - b.displacements[v])).length() < 1e-15);
+        }
+        let v = transpiration_velocity(&a, &b, 0.5).unwrap();
+        let expect: Vec<DVec3> = a.transpiration.iter().zip(&b.transpiration).map(|(p, q)| (*q - *p) * 2.0).collect();
+        assert_eq!(v, expect);
+        assert!(transpiration_velocity(&a, &b, 0.0).is_none());
     }
 
     #[test]
