@@ -7,12 +7,13 @@
 //! ```
 //!
 //! (a)+(b): WLS rigid + linear motion plus SIDW of the residual, the far field follows the rigid
-//! motion. (b) only, Laplacian (uniform) and Laplacian (γ = d⁻²): far field fixed.
+//! motion. (b) only, Laplacian (uniform), Laplacian (γ = d⁻²) and pseudo-linear elasticity
+//! (E = 1/V, ν = 0.3): far field fixed.
 
 use collar_mesh::Mesh;
 use collar_mesh::deform::{
-    DeformMode, DeformParams, Diffusivity, HierarchicalDeformer, LaplaceDeformer, LaplaceParams, SidwParams,
-    rotation_matrix,
+    DeformMode, DeformParams, Diffusivity, ElasticDeformer, ElasticParams, HierarchicalDeformer, LaplaceDeformer,
+    LaplaceParams, SidwParams, rotation_matrix,
 };
 use collar_mesh::generate::{BOX_PATCHES, BoxCells, box_mesh_with_cavity};
 use collar_mesh::quality::Quality;
@@ -42,6 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hier = HierarchicalDeformer::new(&mesh, &[wall], &far, &DeformParams::new(DeformMode::LinearAndSidw, sidw))?;
     let only_b = HierarchicalDeformer::new(&mesh, &[wall], &far, &DeformParams::new(DeformMode::Sidw, sidw))?;
     let lap_u = LaplaceDeformer::new(&mesh, &[wall], &far, LaplaceParams::new(Diffusivity::Uniform))?;
+    let elastic = ElasticDeformer::new(&mesh, &[wall], &far, ElasticParams::default())?;
     let lap_d =
         LaplaceDeformer::new(&mesh, &[wall], &far, LaplaceParams::new(Diffusivity::InverseDistance { exponent: 2.0 }))?;
     println!("| rotation | method | max non-orth. (°) | max skewness | min η | inverted cells |");
@@ -68,6 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         report("(b) only", &only_b.deform(&wall_dx)?.displacements);
         report("Laplacian, uniform", &lap_u.deform(&wall_dx)?.displacements);
         report("Laplacian, d⁻²", &lap_d.deform(&wall_dx)?.displacements);
+        report("pseudo-elastic, E = 1/V", &elastic.deform(&wall_dx)?.0);
     }
     Ok(())
 }

@@ -9,6 +9,7 @@
 //! Jacobi preconditioner. The hierarchical method ([`super::HierarchicalDeformer`]) is measured
 //! against this.
 
+use super::krylov::{Csr, pcg};
 use super::{DeformError, lumped_wall_weights};
 use crate::geometry::wall_distance;
 use crate::mesh::Mesh;
@@ -60,15 +61,10 @@ pub struct LaplaceDeformer {
     /// Per mesh point: index among the free nodes, or `usize::MAX` for a Dirichlet node.
     free_index: Vec<usize>,
     free: Vec<usize>,
-    /// CSR over the free nodes: off-diagonal couplings −γ_ij (free j only).
-    row_ptr: Vec<usize>,
-    cols: Vec<usize>,
-    vals: Vec<f64>,
-    diag: Vec<f64>,
+    /// The Laplacian of the free nodes: Σ_j γ_ij on the diagonal, −γ_ij off it.
+    matrix: Csr,
     /// Couplings γ_ij of free node i to wall node j (mesh point index).
-    wall_ptr: Vec<usize>,
-    wall_cols: Vec<usize>,
-    wall_vals: Vec<f64>,
+    wall: Csr,
 }
 
 /// The result of a Laplacian deformation.
@@ -141,112 +137,30 @@ impl LaplaceDeformer {
             }
         };
         let nf = free.len();
-        let mut diag = vec![0.0; nf];
-        let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nf];
-        let mut wall_rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nf];
+        let mut t = Vec::with_capacity(4 * edges.len());
+        let mut tw = Vec::new();
         for (&(a, b), &g) in edges.iter().zip(&gamma) {
             for (i, j) in [(a, b), (b, a)] {
                 let fi = free_index[i];
                 if fi == usize::MAX {
                     continue;
                 }
-                diag[fi] += g;
+                t.push((fi, fi, g));
                 match kind[j] {
-                    0 if free_index[j] != usize::MAX => rows[fi].push((free_index[j], -g)),
-                    WALL => wall_rows[fi].push((j, g)),
+                    0 if free_index[j] != usize::MAX => t.push((fi, free_index[j], -g)),
+                    WALL => tw.push((fi, j, g)),
                     _ => {}
                 }
             }
         }
-        if let Some(i) = diag.iter().position(|d| !(*d > 0.0)) {
-            return Err(DeformError::Degenerate(format!("free node {} has no edges", free[i])));
-        }
-        let csr = |rows: Vec<Vec<(usize, f64)>>| {
-            let mut ptr = vec![0];
-            let mut cols = Vec::new();
-            let mut vals = Vec::new();
-            for r in rows {
-                for (c, v) in r {
-                    cols.push(c);
-                    vals.push(v);
-                }
-                ptr.push(cols.len());
-            }
-            (ptr, cols, vals)
-        };
-        let (row_ptr, cols, vals) = csr(rows);
-        let (wall_ptr, wall_cols, wall_vals) = csr(wall_rows);
-        Ok(LaplaceDeformer {
-            params,
-            wall_nodes,
-            free_index,
-            free,
-            row_ptr,
-            cols,
-            vals,
-            diag,
-            wall_ptr,
-            wall_cols,
-            wall_vals,
-        })
+        let matrix = Csr::from_triplets(nf, t);
+        let wall = Csr::from_triplets(nf, tw);
+        Ok(LaplaceDeformer { params, wall_nodes, free_index, free, matrix, wall })
     }
 
     /// The wall nodes (sorted) whose displacements [`Self::deform`] takes.
     pub fn wall_nodes(&self) -> &[usize] {
         &self.wall_nodes
-    }
-
-    fn apply(&self, x: &[f64], y: &mut [f64]) {
-        y.par_iter_mut().enumerate().for_each(|(i, yi)| {
-            let mut s = self.diag[i] * x[i];
-            for k in self.row_ptr[i]..self.row_ptr[i + 1] {
-                s += self.vals[k] * x[self.cols[k]];
-            }
-            *yi = s;
-        });
-    }
-
-    /// Jacobi-preconditioned CG for K u = b; returns the iterations.
-    fn cg(&self, b: &[f64], u: &mut [f64], component: usize) -> Result<usize, DeformError> {
-        let n = b.len();
-        let dot = |a: &[f64], b: &[f64]| a.par_iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let b_norm = dot(b, b).sqrt();
-        if b_norm == 0.0 {
-            u.iter_mut().for_each(|x| *x = 0.0);
-            return Ok(0);
-        }
-        let mut r = vec![0.0; n];
-        self.apply(u, &mut r);
-        r.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
-        let mut z: Vec<f64> = r.iter().zip(&self.diag).map(|(ri, d)| ri / d).collect();
-        let mut p = z.clone();
-        let mut rz = dot(&r, &z);
-        let mut q = vec![0.0; n];
-        let mut history = Vec::new();
-        for it in 0..self.params.max_iterations {
-            let res = dot(&r, &r).sqrt() / b_norm;
-            if res <= self.params.tolerance {
-                return Ok(it);
-            }
-            if it % 100 == 0 {
-                history.push(res);
-            }
-            self.apply(&p, &mut q);
-            let alpha = rz / dot(&p, &q);
-            u.par_iter_mut().zip(&p).for_each(|(ui, pi)| *ui += alpha * pi);
-            r.par_iter_mut().zip(&q).for_each(|(ri, qi)| *ri -= alpha * qi);
-            z.par_iter_mut().zip(&r).zip(&self.diag).for_each(|((zi, ri), d)| *zi = ri / d);
-            let rz_new = dot(&r, &z);
-            let beta = rz_new / rz;
-            rz = rz_new;
-            p.par_iter_mut().zip(&z).for_each(|(pi, zi)| *pi = zi + beta * *pi);
-        }
-        Err(DeformError::NotConverged {
-            iterations: self.params.max_iterations,
-            residual: dot(&r, &r).sqrt() / b_norm,
-            history,
-            what: format!("Laplacian CG, component {component}"),
-        })
     }
 
     /// Displacements (m) of all points for the wall-node displacements `wall_dx` (in the order
@@ -266,15 +180,13 @@ impl LaplaceDeformer {
         }
         let mut iterations = [0; 3];
         for (k, it) in iterations.iter_mut().enumerate() {
+            let w = &self.wall;
             let b: Vec<f64> = (0..self.free.len())
-                .map(|i| {
-                    (self.wall_ptr[i]..self.wall_ptr[i + 1])
-                        .map(|e| self.wall_vals[e] * displacements[self.wall_cols[e]][k])
-                        .sum()
-                })
+                .map(|i| (w.row_ptr[i]..w.row_ptr[i + 1]).map(|e| w.vals[e] * displacements[w.cols[e]][k]).sum())
                 .collect();
             let mut u = vec![0.0; b.len()];
-            *it = self.cg(&b, &mut u, k)?;
+            let what = format!("Laplacian CG, component {k}");
+            *it = pcg(&self.matrix, &b, &mut u, self.params.tolerance, self.params.max_iterations, &what)?;
             for (i, &v) in self.free.iter().enumerate() {
                 displacements[v][k] = u[i];
             }

@@ -11,13 +11,16 @@
 //! surface whose gaps a mesh cannot follow) enter the least-squares fit like wall nodes, but
 //! the mesh carries only the rigid + linear part there; the rest, Δx_j − (mesh displacement), is
 //! returned ([`Deformation::transpiration`]) as the boundary displacement for transpiration
-//! boundary conditions, and [`transpiration_velocity`] differences it in time. [`laplace`] is the
-//! Laplacian-smoothing baseline.
+//! boundary conditions, and [`transpiration_velocity`] differences it in time. [`laplace`] (Laplacian
+//! smoothing) and [`elastic`] (pseudo-linear elasticity) are the baselines.
 
+pub mod elastic;
+mod krylov;
 pub mod laplace;
 pub mod sidw;
 pub mod wls;
 
+pub use elastic::{ElasticDeformer, ElasticParams};
 pub use laplace::{Diffusivity, LaplaceDeformer, LaplaceParams, LaplaceResult};
 pub use sidw::{SidwOperator, SidwParams};
 pub use wls::{LinearMotion, WlsOperator, polar_rotation, rotation_matrix, rotation_vector};
