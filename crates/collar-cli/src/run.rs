@@ -51,15 +51,15 @@ pub fn run_flutter(case: &Case) -> Result<Results, FlutterError> {
     pb.finish_and_clear();
     let divergence = divergence(&sys, &a.sweep)?;
     let mut warnings = Vec::new();
-    if let crate::case::AeroModel::Tabulated(t) | crate::case::AeroModel::DoubletLattice(t, _) = &case.aero.source() {
-        if t.extrapolated() {
-            let ks = &t.table().reduced_frequencies;
-            warnings.push(format!(
-                "reduced frequencies outside the tabulated range [{}, {}] were needed; the end values were held there",
-                ks[0],
-                ks[ks.len() - 1]
-            ));
-        }
+    if let crate::case::AeroModel::Tabulated(t) | crate::case::AeroModel::DoubletLattice(t, _) = &case.aero.source()
+        && t.extrapolated()
+    {
+        let ks = &t.table().reduced_frequencies;
+        warnings.push(format!(
+            "reduced frequencies outside the tabulated range [{}, {}] were needed; the end values were held there",
+            ks[0],
+            ks[ks.len() - 1]
+        ));
     }
     Ok(Results { solutions, divergence, warnings })
 }

@@ -71,10 +71,12 @@ pub fn box_mesh_with_cavity(
     for k in 0..n[2] {
         for j in 0..n[1] {
             for i in 0..n[0] {
-                if let Some(h) = &cavity {
-                    if h[0].contains(&i) && h[1].contains(&j) && h[2].contains(&k) {
-                        continue;
-                    }
+                if let Some(h) = &cavity
+                    && h[0].contains(&i)
+                    && h[1].contains(&j)
+                    && h[2].contains(&k)
+                {
+                    continue;
                 }
                 let c: Vec<usize> = HEX_CORNERS.iter().map(|o| g.point(i + o[0], j + o[1], k + o[2])).collect();
                 match kind {

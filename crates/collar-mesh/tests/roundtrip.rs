@@ -276,7 +276,7 @@ fn corrupt(good: &[u8], next: &mut impl FnMut() -> usize) -> Vec<u8> {
         let i = next() % bad.len();
         bad[i] = b"9 (){};-x\n\xff0"[next() % 12];
     }
-    if next() % 6 == 0 {
+    if next().is_multiple_of(6) {
         bad.truncate(next() % bad.len());
     }
     bad

@@ -153,7 +153,7 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
     // Design matrix row r: real part at k (even r) or imaginary part (odd r); columns A0, A1, A2, lags.
     let basis = |r: usize, c: usize| -> f64 {
         let k = ks[r / 2];
-        let re = r % 2 == 0;
+        let re = r.is_multiple_of(2);
         match c {
             0 => f64::from(u8::from(re)),
             1 => {
@@ -181,7 +181,7 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
     let n = table.coordinates.len();
     let value = |r: usize, i: usize, j: usize| {
         let h = table.matrices[r / 2][(i, j)];
-        if r % 2 == 0 { h.re } else { h.im }
+        if r.is_multiple_of(2) { h.re } else { h.im }
     };
     let a0 = Mat::from_fn(n, n, |i, j| match zero {
         Some(z) if fixed_a0 => table.matrices[z][(i, j)].re,

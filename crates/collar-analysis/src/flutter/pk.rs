@@ -96,17 +96,17 @@ pub fn pk(
                     [] => *s0,
                 };
                 let r = pk_point(sys, sweep, opts, mode, t, guess)?;
-                if let Some(prev) = points.last() {
-                    if let Some(kind) = crossing_kind(prev.s, r.s, zero_frequency) {
-                        let root = if opts.refine_crossings {
-                            locate_crossing(prev.parameter, prev, t, &r, 1e-12, |tm, a, b, w| {
-                                pk_point(sys, sweep, opts, mode, tm, a.s + (b.s - a.s) * w)
-                            })?
-                        } else {
-                            interpolate(prev, &r, prev.s.re / (prev.s.re - r.s.re), sweep)
-                        };
-                        crossings.push(Crossing { mode, kind, root, refined: opts.refine_crossings });
-                    }
+                if let Some(prev) = points.last()
+                    && let Some(kind) = crossing_kind(prev.s, r.s, zero_frequency)
+                {
+                    let root = if opts.refine_crossings {
+                        locate_crossing(prev.parameter, prev, t, &r, 1e-12, |tm, a, b, w| {
+                            pk_point(sys, sweep, opts, mode, tm, a.s + (b.s - a.s) * w)
+                        })?
+                    } else {
+                        interpolate(prev, &r, prev.s.re / (prev.s.re - r.s.re), sweep)
+                    };
+                    crossings.push(Crossing { mode, kind, root, refined: opts.refine_crossings });
                 }
                 points.push(r);
             }

@@ -160,13 +160,13 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
             None
         }
     };
-    if let Some(t) = &raw_top {
-        if t.schema_version != SCHEMA_VERSION {
-            d.at(
-                "schema_version",
-                format!("schema_version {} is not supported: expected {SCHEMA_VERSION}", t.schema_version),
-            );
-        }
+    if let Some(t) = &raw_top
+        && t.schema_version != SCHEMA_VERSION
+    {
+        d.at(
+            "schema_version",
+            format!("schema_version {} is not supported: expected {SCHEMA_VERSION}", t.schema_version),
+        );
     }
     let analysis_kind = sections[2].and_then(|v| kind_of(d, "analysis", v, &ANALYSIS_KINDS));
     if analysis_kind == Some("modes") {
@@ -586,11 +586,11 @@ fn validate_aero(
 ) -> Option<AeroModel> {
     let n = structure.as_ref().map(|s| s.0.size());
     let two = |d: &mut Diagnostics<'_>, what: &str| {
-        if let Some(n) = n {
-            if n != 2 {
-                d.at("aero.kind", format!("{what} needs a structure with two coordinates (plunge, pitch); it has {n}"));
-                return false;
-            }
+        if let Some(n) = n
+            && n != 2
+        {
+            d.at("aero.kind", format!("{what} needs a structure with two coordinates (plunge, pitch); it has {n}"));
+            return false;
         }
         true
     };
@@ -705,18 +705,18 @@ fn validate_aero(
                     return None;
                 }
             };
-            if let Some(m) = mach {
-                if (m - table.mach).abs() > 1e-6 {
-                    d.at(
-                        "analysis.mach",
-                        format!(
-                            "the analysis is at Mach {m} but the GAF file {} is tabulated at Mach {}",
-                            r.file.display(),
-                            table.mach
-                        ),
-                    );
-                    return None;
-                }
+            if let Some(m) = mach
+                && (m - table.mach).abs() > 1e-6
+            {
+                d.at(
+                    "analysis.mach",
+                    format!(
+                        "the analysis is at Mach {m} but the GAF file {} is tabulated at Mach {}",
+                        r.file.display(),
+                        table.mach
+                    ),
+                );
+                return None;
             }
             let interpolation = match r.interpolation {
                 RawInterpolation::CubicSpline => Interpolation::CubicSpline,
@@ -785,11 +785,11 @@ fn doublet_lattice(
         d.at("aero.mach", format!("the doublet lattice needs 0 ≤ M < 1, got {}", r.mach));
         ok = false;
     }
-    if let Some(m) = analysis_mach {
-        if (m - r.mach).abs() > 1e-6 {
-            d.at("analysis.mach", format!("the analysis is at Mach {m} but [aero] mach is {}", r.mach));
-            ok = false;
-        }
+    if let Some(m) = analysis_mach
+        && (m - r.mach).abs() > 1e-6
+    {
+        d.at("analysis.mach", format!("the analysis is at Mach {m} but [aero] mach is {}", r.mach));
+        ok = false;
     }
     let ks = &r.reduced_frequencies;
     if ks.is_empty() || ks.iter().any(|k| !(k.is_finite() && *k >= 0.0)) || ks.windows(2).any(|w| w[1] <= w[0]) {
@@ -961,10 +961,10 @@ fn validate_flutter(
     if dedup.len() != methods.len() {
         d.at("analysis.methods", "a method is listed twice");
     }
-    if let Some(m) = a.mach {
-        if !(m.is_finite() && m >= 0.0) {
-            d.at("analysis.mach", format!("the Mach number must be finite and ≥ 0, got {m}"));
-        }
+    if let Some(m) = a.mach
+        && !(m.is_finite() && m >= 0.0)
+    {
+        d.at("analysis.mach", format!("the Mach number must be finite and ≥ 0, got {m}"));
     }
     let s = &a.solver;
     if !(s.tolerance.is_finite() && s.tolerance > 0.0 && s.tolerance <= 1e-3) {

@@ -83,10 +83,10 @@ impl LaplaceDeformer {
         if let Some(&p) = walls.iter().chain(fixed).find(|&&p| p >= n_patches) {
             return Err(DeformError::Input(format!("patch index {p} out of range ({n_patches} patches)")));
         }
-        if let Diffusivity::InverseDistance { exponent } = params.diffusivity {
-            if !(exponent > 0.0 && exponent.is_finite()) {
-                return Err(DeformError::Input(format!("diffusivity exponent must be > 0, got {exponent}")));
-            }
+        if let Diffusivity::InverseDistance { exponent } = params.diffusivity
+            && !(exponent > 0.0 && exponent.is_finite())
+        {
+            return Err(DeformError::Input(format!("diffusivity exponent must be > 0, got {exponent}")));
         }
         let (wall_nodes, _) = lumped_wall_weights(mesh, walls);
         if wall_nodes.is_empty() {

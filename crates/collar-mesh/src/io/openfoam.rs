@@ -279,10 +279,10 @@ where
     loop {
         if let Some((Tok::Punct(b')'), l)) = lx.peek()? {
             lx.next()?;
-            if let Some(n) = count {
-                if out.len() != n {
-                    return Err(lx.err(l, format!("the list of {what} has {} entries but announced {n}", out.len())));
-                }
+            if let Some(n) = count
+                && out.len() != n
+            {
+                return Err(lx.err(l, format!("the list of {what} has {} entries but announced {n}", out.len())));
             }
             return Ok(out);
         }

@@ -157,10 +157,10 @@ fn local_and_transform(
     if let Some((name, v)) = positive.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
         return Err(format!("{name} = {v} must be a finite number > 0"));
     }
-    if let Some((a, b)) = sec.shear_factors {
-        if !(a.is_finite() && a > 0.0 && b.is_finite() && b > 0.0) {
-            return Err(format!("shear factors must be finite and > 0, got ({a}, {b})"));
-        }
+    if let Some((a, b)) = sec.shear_factors
+        && !(a.is_finite() && a > 0.0 && b.is_finite() && b > 0.0)
+    {
+        return Err(format!("shear factors must be finite and > 0, got ({a}, {b})"));
     }
     if !(mat.density.is_finite()
         && mat.density >= 0.0
