@@ -442,3 +442,37 @@ fn help_and_version_describe_the_commands() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("cannot read the case file no-such-case.toml"), "{}", stderr(&out));
 }
+
+/// Finite-element structures in case files: structural damping g enters as C = diag(g ω), and a
+/// missing model file, a damping list of the wrong length or both damping keys are clear errors.
+#[test]
+fn finite_element_structure_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(root().join("examples/cantilever/beam.toml"), dir.path().join("beam.toml")).unwrap();
+    let case = |extra: &str| {
+        format!(
+            "schema_version = 1\n[structure]\nkind = \"finite-element\"\nmodel = \"beam.toml\"\nmodes = 2\n{extra}\n\
+             [analysis]\nkind = \"modes\"\n"
+        )
+    };
+    run_in(dir.path(), &case("structural_damping_g = [0.04, 0.02]"));
+    let modal: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/modal-model.json")).unwrap()).unwrap();
+    let k = modal["stiffness"][1][1].as_f64().unwrap();
+    let c = modal["damping"][1][1].as_f64().unwrap();
+    assert!((c / (0.02 * k.sqrt()) - 1.0).abs() < 1e-12, "C = {c}, K = {k}");
+    for (extra, needle) in [
+        ("damping_ratios = [0.01]", "1 values for 2 modes"),
+        ("damping_ratios = [0.01, 0.01]\nstructural_damping_g = [0.02, 0.02]", "not both"),
+    ] {
+        std::fs::write(dir.path().join("bad.toml"), case(extra)).unwrap();
+        let out = collar(&["check", "bad.toml"], dir.path());
+        assert_eq!(out.status.code(), Some(1));
+        assert!(stderr(&out).contains(needle), "{}", stderr(&out));
+    }
+    std::fs::write(dir.path().join("bad.toml"), case("").replace("beam.toml", "missing.json")).unwrap();
+    let out = collar(&["check", "bad.toml"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let e = stderr(&out);
+    assert!(e.contains("structure.model") && e.contains("missing.json"), "{e}");
+}

@@ -240,3 +240,80 @@ fn sparse_lanczos_equals_dense() {
         assert!(s.residuals.iter().all(|r| *r < 1e-8), "{:?}", s.residuals);
     }
 }
+
+/// Shell stress resultants: a strip under an end traction F carries N_x = F/b, N_y = N_xy = 0 and
+/// no moments in every element (membrane patch test; compared in each element's axes), for quads
+/// and triangles; the reaction at the held edge is −F.
+#[test]
+fn shell_resultants_of_a_strip_in_tension() {
+    let (l, b, f_total) = (1.0, 0.2, 1000.0);
+    for triangles in [false, true] {
+        let mut model = plate(8, 2, l, b, Shell::isotropic(AL, 0.01), triangles, Support::Free);
+        let id = |i: usize, j: usize| j * 9 + i;
+        for j in 0..=2 {
+            for i in 0..=8 {
+                model.constraints.extend([(id(i, j), 2), (id(i, j), 3), (id(i, j), 4)]);
+            }
+            model.constraints.push((id(0, j), 0));
+        }
+        model.constraints.push((id(0, 0), 1));
+        let mut f = faer::Mat::<f64>::zeros(6 * model.grids.len(), 1);
+        for (j, share) in [0.25, 0.5, 0.25].iter().enumerate() {
+            f[(6 * id(8, j), 0)] = share * f_total;
+        }
+        let sol = model.solve_static(f.as_ref()).unwrap();
+        let r = model.shell_resultants(sol.displacements.as_ref()).unwrap();
+        assert_eq!(r.len(), if triangles { 32 } else { 16 });
+        for ((eid, n), e) in r.iter().zip(&model.elements) {
+            // Resultants are in element axes, e1 along G1→G2: N_x' = N c², N_y' = N s², N_xy' = −N s c.
+            let g = match e {
+                Element::Quad { grids, .. } => [grids[0], grids[1]],
+                Element::Tria { grids, .. } => [grids[0], grids[1]],
+                _ => unreachable!(),
+            };
+            let (p, q) = (model.grids[g[0]].position, model.grids[g[1]].position);
+            let theta = (q[1] - p[1]).atan2(q[0] - p[0]);
+            let (c, s, nx) = (theta.cos(), theta.sin(), f_total / b);
+            let want = [nx * c * c, nx * s * s, -nx * s * c, 0.0, 0.0, 0.0];
+            for (got, w) in n.iter().zip(want) {
+                assert!((got - w).abs() < 1e-8 * f_total / b, "element {eid}: {n:?}");
+            }
+        }
+        let reaction: f64 = (0..=2).map(|j| sol.constraint_forces[(6 * id(0, j), 0)]).sum();
+        assert!((reaction + f_total).abs() < 1e-8 * f_total);
+        // The end moves by F L / (E b t).
+        let u_end = sol.displacements[(6 * id(8, 1), 0)];
+        assert!((u_end / (f_total * l / (AL.youngs_modulus * b * 0.01)) - 1.0).abs() < 1e-8, "{u_end}");
+    }
+}
+
+/// Pure bending of a strip by an end moment M about y: every element carries a bending
+/// moment of magnitude M/b along the strip and none across it (the invariants |M_x + M_y| = M/b and
+/// M_x M_y − M_xy² = 0 in each element's axes), for quads and triangles.
+#[test]
+fn shell_resultants_of_a_strip_in_bending() {
+    let (b, m_total) = (0.2, 50.0);
+    for triangles in [false, true] {
+        // Held at x = 0 in u and the slope θy, w at the two corners only (θx and the middle w free,
+        // so the anticlastic curvature is free).
+        let mut model = plate(8, 2, 1.0, b, Shell::isotropic(AL, 0.01), triangles, Support::Free);
+        let id = |i: usize, j: usize| j * 9 + i;
+        for j in 0..=2 {
+            model.constraints.extend([(id(0, j), 0), (id(0, j), 4)]);
+        }
+        model.constraints.extend([(id(0, 0), 1), (id(0, 0), 2), (id(0, 2), 2)]);
+        let mut f = faer::Mat::<f64>::zeros(6 * model.grids.len(), 1);
+        for (j, share) in [0.25, 0.5, 0.25].iter().enumerate() {
+            f[(6 * id(8, j) + 4, 0)] = share * m_total;
+        }
+        let sol = model.solve_static(f.as_ref()).unwrap();
+        let r = model.shell_resultants(sol.displacements.as_ref()).unwrap();
+        let want = m_total / b;
+        for (eid, n) in &r {
+            let (mx, my, mxy) = (n[3], n[4], n[5]);
+            assert!(((mx + my).abs() / want - 1.0).abs() < 1e-6, "triangles {triangles}, element {eid}: {n:?}");
+            assert!((mx * my - mxy * mxy).abs() < 1e-6 * want * want, "element {eid}: {n:?}");
+            assert!(n[..3].iter().all(|v| v.abs() < 1e-6 * want), "element {eid}: {n:?}");
+        }
+    }
+}

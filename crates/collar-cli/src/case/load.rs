@@ -269,13 +269,23 @@ fn finite_element(d: &mut Diagnostics<'_>, base: &Path, raw: &RawFiniteElement) 
         d.at("structure.modes", "expected at least one mode");
         return None;
     }
-    if let Some(z) = &raw.damping_ratios {
+    let ratios = match (&raw.damping_ratios, &raw.structural_damping_g) {
+        (Some(_), Some(_)) => {
+            d.at("structure.structural_damping_g", "give `damping_ratios` or `structural_damping_g`, not both");
+            return None;
+        }
+        (None, Some(g)) => Some(g.iter().map(|g| 0.5 * g).collect::<Vec<f64>>()),
+        (z, None) => z.clone(),
+    };
+    let key =
+        if raw.structural_damping_g.is_some() { "structure.structural_damping_g" } else { "structure.damping_ratios" };
+    if let Some(z) = &ratios {
         if z.len() != raw.modes {
-            d.at("structure.damping_ratios", format!("{} ratios for {} modes", z.len(), raw.modes));
+            d.at(key, format!("{} values for {} modes", z.len(), raw.modes));
             return None;
         }
         if z.iter().any(|v| !(v.is_finite() && *v >= 0.0 && *v < 1.0)) {
-            d.at("structure.damping_ratios", "each ratio must be in [0, 1)");
+            d.at(key, "each damping ratio (or g/2) must be in [0, 1)");
             return None;
         }
     }
@@ -300,12 +310,9 @@ fn finite_element(d: &mut Diagnostics<'_>, base: &Path, raw: &RawFiniteElement) 
         opts.shift = Some(-(2.0 * std::f64::consts::PI * f).powi(2));
     }
     match model.modes(&opts, raw.reference_point_m) {
-        Ok(solution) => Some(FeStructure {
-            model,
-            solution,
-            damping_ratios: raw.damping_ratios.clone(),
-            reference_point: raw.reference_point_m,
-        }),
+        Ok(solution) => {
+            Some(FeStructure { model, solution, damping_ratios: ratios, reference_point: raw.reference_point_m })
+        }
         Err(e) => {
             d.at("structure.model", format!("{}: {e}", file.display()));
             None

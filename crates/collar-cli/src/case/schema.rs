@@ -111,6 +111,9 @@ pub struct RawFiniteElement {
     pub modes: usize,
     /// Modal viscous damping ratios ζ, one per kept mode (default 0).
     pub damping_ratios: Option<Vec<f64>>,
+    /// Modal structural damping g, one per kept mode, instead of `damping_ratios`: entered as the
+    /// equivalent viscous damping at resonance, ζ = g/2 (Nastran's TABDMP1 convention).
+    pub structural_damping_g: Option<Vec<f64>>,
     /// Shift of the eigensolver in Hz, below the lowest frequency (default: automatic).
     pub shift_hz: Option<f64>,
     /// Reference point in m for the weight generator and the effective masses (default origin).
