@@ -319,6 +319,11 @@ pub enum ElementDofs {
     Scalar(Vec<(usize, usize)>),
 }
 
+/// Stiffness and mass on all six DOFs of each grid (basic axes).
+fn on_grids(grids: &[usize], (k, m): (Mat<f64>, Mat<f64>)) -> ElementMatrices {
+    ElementMatrices { dofs: ElementDofs::Grids(grids.to_vec()), stiffness: Some(k), mass: Some(m), damping: None }
+}
+
 /// A finite-element model.
 #[derive(Debug, Clone, Default)]
 pub struct FeModel {
@@ -355,12 +360,7 @@ impl FeModel {
                     *mass,
                 )
                 .map_err(bad)?;
-                Ok(ElementMatrices {
-                    dofs: ElementDofs::Grids(grids.to_vec()),
-                    stiffness: Some(k),
-                    mass: Some(m),
-                    damping: None,
-                })
+                Ok(on_grids(grids, (k, m)))
             }
             Element::Rod { grids, material, area, torsion, nonstructural_mass, mass, .. } => {
                 let (k, m) = scalar::rod_matrices(
@@ -373,12 +373,7 @@ impl FeModel {
                     *mass,
                 )
                 .map_err(bad)?;
-                Ok(ElementMatrices {
-                    dofs: ElementDofs::Grids(grids.to_vec()),
-                    stiffness: Some(k),
-                    mass: Some(m),
-                    damping: None,
-                })
+                Ok(on_grids(grids, (k, m)))
             }
             Element::Spring { a, b, stiffness: value, .. } | Element::Damper { a, b, damping: value, .. } => {
                 if !value.is_finite() {
@@ -409,34 +404,13 @@ impl FeModel {
                 damping: None,
             }),
             Element::Quad { grids, shell, .. } => {
-                let xyz = grids.map(pos);
-                let (k, m) = plate::quad_matrices(&xyz, shell).map_err(bad)?;
-                Ok(ElementMatrices {
-                    dofs: ElementDofs::Grids(grids.to_vec()),
-                    stiffness: Some(k),
-                    mass: Some(m),
-                    damping: None,
-                })
+                Ok(on_grids(grids, plate::quad_matrices(&grids.map(pos), shell).map_err(bad)?))
             }
             Element::Hexa { grids, material, .. } => {
-                let xyz = grids.map(pos);
-                let (k, m) = solid::hexa_matrices(&xyz, material).map_err(bad)?;
-                Ok(ElementMatrices {
-                    dofs: ElementDofs::Grids(grids.to_vec()),
-                    stiffness: Some(k),
-                    mass: Some(m),
-                    damping: None,
-                })
+                Ok(on_grids(grids, solid::hexa_matrices(&grids.map(pos), material).map_err(bad)?))
             }
             Element::Tria { grids, shell, .. } => {
-                let xyz = grids.map(pos);
-                let (k, m) = plate::tria_matrices(&xyz, shell).map_err(bad)?;
-                Ok(ElementMatrices {
-                    dofs: ElementDofs::Grids(grids.to_vec()),
-                    stiffness: Some(k),
-                    mass: Some(m),
-                    damping: None,
-                })
+                Ok(on_grids(grids, plate::tria_matrices(&grids.map(pos), shell).map_err(bad)?))
             }
         }
     }
