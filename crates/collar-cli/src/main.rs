@@ -4,6 +4,7 @@
 //! failed (non-convergence …), 3 results could not be written.
 
 mod case;
+mod mesh_cmd;
 mod output;
 mod run;
 
@@ -38,6 +39,35 @@ enum Command {
     },
     /// Print the case-file reference (Markdown).
     Doc,
+    /// Unstructured meshes: Gmsh MSH 2.2/4.1, SU2 or OpenFOAM polyMesh.
+    Mesh {
+        #[command(subcommand)]
+        action: MeshAction,
+    },
+}
+
+#[derive(Subcommand)]
+enum MeshAction {
+    /// Sizes, patches, bounding box, volume and bandwidth.
+    Info {
+        /// The mesh file (or polyMesh folder).
+        mesh: PathBuf,
+    },
+    /// Quality metrics: summary (quality.json) and histograms (SVG) in the output folder.
+    Quality {
+        /// The mesh file (or polyMesh folder).
+        mesh: PathBuf,
+        /// Output folder (default: `results/<mesh name>-quality`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Convert to VTU (with the patches in NAME.boundary.vtu), SU2 or an OpenFOAM polyMesh folder.
+    Convert {
+        /// The mesh file (or polyMesh folder).
+        mesh: PathBuf,
+        /// The output: OUT.vtu, OUT.su2 or …/polyMesh.
+        out: PathBuf,
+    },
 }
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
@@ -109,6 +139,7 @@ fn main() -> ExitCode {
     // Messages carry file:line:column and must stay greppable: no line wrapping.
     let _ = miette::set_hook(Box::new(|_| Box::new(miette::MietteHandlerOpts::new().wrap_lines(false).build())));
     match cli.command {
+        Command::Mesh { action } => mesh(action),
         Command::Doc => {
             print!("{}", case::docs::reference());
             ExitCode::SUCCESS
@@ -169,6 +200,52 @@ fn main() -> ExitCode {
             print_headline(&c, &results, &out);
             ExitCode::SUCCESS
         }
+    }
+}
+
+fn mesh(action: MeshAction) -> ExitCode {
+    let path = match &action {
+        MeshAction::Info { mesh } | MeshAction::Quality { mesh, .. } | MeshAction::Convert { mesh, .. } => mesh.clone(),
+    };
+    let m = match mesh_cmd::load(&path) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    match action {
+        MeshAction::Info { .. } => {
+            print!("{}", mesh_cmd::info(&m));
+            ExitCode::SUCCESS
+        }
+        MeshAction::Quality { out, .. } => {
+            let out = out.unwrap_or_else(|| {
+                let stem = path.file_stem().map_or("mesh".into(), |s| s.to_string_lossy().into_owned());
+                Path::new("results").join(format!("{stem}-quality"))
+            });
+            match mesh_cmd::quality(&m, &out) {
+                Ok(s) => {
+                    println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+                    println!("results: {}/ (quality.json and a histogram SVG per metric)", out.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write results to {}: {e}", out.display());
+                    ExitCode::from(3)
+                }
+            }
+        }
+        MeshAction::Convert { out, .. } => match mesh_cmd::convert(&m, &out) {
+            Ok(files) => {
+                println!("wrote {}", files.join(", "));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(3)
+            }
+        },
     }
 }
 

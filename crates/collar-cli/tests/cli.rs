@@ -476,3 +476,34 @@ fn finite_element_structure_keys() {
     let e = stderr(&out);
     assert!(e.contains("structure.model") && e.contains("missing.json"), "{e}");
 }
+
+/// `collar mesh`: info on a Gmsh mesh (a unit cube of 24 tetrahedra), quality files, conversion to
+/// SU2 and VTU with the same sizes read back, and a clear error for a missing or corrupt mesh.
+#[test]
+fn mesh_info_quality_convert() {
+    let dir = tempfile::tempdir().unwrap();
+    let cube = root().join("crates/collar-mesh/tests/data/cube_tet_41_bin.msh");
+    let out = collar(&["mesh", "info", cube.to_str().unwrap()], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let info = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(info.contains("cells 24") && info.contains("volume 1.000000000e0 m³") && info.contains("walls"), "{info}");
+    let out = collar(&["mesh", "quality", cube.to_str().unwrap(), "--out", "q"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let q: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("q/quality.json")).unwrap()).unwrap();
+    assert_eq!(q["inverted_cells"], 0);
+    assert!(q["min_tet_rho"].as_f64().unwrap() > 0.0);
+    assert!(std::fs::read_to_string(dir.path().join("q/tet_rho.svg")).unwrap().contains("<svg"));
+    for target in ["cube.su2", "cube.vtu"] {
+        let out = collar(&["mesh", "convert", cube.to_str().unwrap(), target], dir.path());
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let out = collar(&["mesh", "info", "cube.su2"], dir.path());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), info);
+    assert!(String::from_utf8_lossy(&std::fs::read(dir.path().join("cube.boundary.vtu")).unwrap()).contains("walls"));
+    std::fs::write(dir.path().join("bad.msh"), "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 99999999 1 3\n")
+        .unwrap();
+    let out = collar(&["mesh", "info", "bad.msh"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("bad.msh"), "{}", stderr(&out));
+}
