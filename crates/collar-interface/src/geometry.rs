@@ -17,7 +17,8 @@ pub(crate) fn check_finite(spline: &'static str, set: PointSet, points: &[[f64; 
     }
 }
 
-/// Checks both point sets and that there are at least `needed` structural points.
+/// Checks both point sets, that there are at least `needed` structural points and that they do
+/// not all coincide.
 pub(crate) fn check_inputs(
     spline: &'static str,
     structural: &[[f64; 3]],
@@ -28,7 +29,11 @@ pub(crate) fn check_inputs(
         return Err(InterfaceError::TooFewPoints { spline, needed, got: structural.len() });
     }
     check_finite(spline, PointSet::Structural, structural)?;
-    check_finite(spline, PointSet::Aerodynamic, aerodynamic)
+    check_finite(spline, PointSet::Aerodynamic, aerodynamic)?;
+    if structural.len() > 1 && structural.iter().all(|p| *p == structural[0]) {
+        return Err(InterfaceError::Coincident { spline, count: structural.len() });
+    }
+    Ok(())
 }
 
 pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

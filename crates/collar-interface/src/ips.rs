@@ -77,7 +77,7 @@ impl Spline for InfinitePlate {
     fn operator(&self, structural: &[[f64; 3]], aerodynamic: &[[f64; 3]]) -> Result<Operator, InterfaceError> {
         let spline = self.name();
         check_smoothing(spline, self.smoothing, self.degeneracy_tolerance)?;
-        check_inputs(spline, structural, aerodynamic, 1)?;
+        check_inputs(spline, structural, aerodynamic, 2)?;
         let plane = self.plane(structural)?;
         let project = |p: &[f64; 3]| {
             let d = sub(*p, plane.origin);

@@ -113,7 +113,7 @@ impl Spline for RadialBasis {
     fn operator(&self, structural: &[[f64; 3]], aerodynamic: &[[f64; 3]]) -> Result<Operator, InterfaceError> {
         let spline = self.name();
         check_smoothing(spline, self.smoothing, self.degeneracy_tolerance)?;
-        check_inputs(spline, structural, aerodynamic, 1)?;
+        check_inputs(spline, structural, aerodynamic, 2)?;
         let matrix = match self.kernel {
             RbfKernel::ThinPlate => {
                 let frame = Frame::new(structural, None, self.degeneracy_tolerance);

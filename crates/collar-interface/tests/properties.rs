@@ -1,7 +1,10 @@
 //! Property tests of every interpolator: rigid motion, force and moment transfer by the
 //! transpose, virtual work, linear fields, degenerate (coplanar, collinear) point sets.
 
-use collar_interface::{InfinitePlate, MovingLeastSquares, NearestNeighbour, Operator, RadialBasis, Spline};
+use collar_interface::{
+    BeamSpline, Coupling, InfinitePlate, InterfaceError, Layout, MovingLeastSquares, NearestNeighbour, Operator,
+    RadialBasis, Spline,
+};
 
 /// A small seeded generator (SplitMix64) for reproducible point sets.
 struct Rng(u64);
@@ -178,4 +181,133 @@ fn collinear_structural_points() {
     for (x, w) in a.iter().zip(&w_a) {
         assert!((w - 0.2 - x[1]).abs() < 1e-12, "{w} vs {}", 0.2 + x[1]);
     }
+}
+
+#[test]
+fn plate_spline_out_of_plane_rigid_motion_and_loads() {
+    for (s, a) in [tilted_plane(7, 11, 40, 4), line(12, 15, 5)] {
+        let ips = InfinitePlate::default();
+        let plane = ips.plane(&s).unwrap();
+        let n = plane.normal;
+        let op = ips.operator(&s, &a).unwrap();
+        // w = n · (t + θ × x): plunge and rotations about the in-plane axes.
+        let w = |x: [f64; 3]| (0..3).map(|k| n[k] * rigid(x)[k]).sum::<f64>();
+        let w_a = op.apply(&s.iter().map(|x| w(*x)).collect::<Vec<_>>()).unwrap();
+        let scale = a.iter().map(|x| w(*x).abs()).fold(0.0, f64::max);
+        for (x, v) in a.iter().zip(&w_a) {
+            assert!((v - w(*x)).abs() < 1e-12 * scale, "IPS rigid: {v} vs {}", w(*x));
+        }
+        // Normal forces: total force and moment (vector) exact; virtual work.
+        let f_a: Vec<f64> = forces(a.len(), 9).iter().map(|f| f[0]).collect();
+        let f_s = op.apply_transpose(&f_a).unwrap();
+        let vec_a: Vec<[f64; 3]> = f_a.iter().map(|f| n.map(|c| c * f)).collect();
+        let vec_s: Vec<[f64; 3]> = f_s.iter().map(|f| n.map(|c| c * f)).collect();
+        let (ra, rs) = (resultant(&a, &vec_a), resultant(&s, &vec_s));
+        let mag = ra.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for k in 0..6 {
+            assert!((ra[k] - rs[k]).abs() < 1e-12 * mag, "IPS resultant {k}: {} vs {}", ra[k], rs[k]);
+        }
+        let dw_s: Vec<f64> = forces(s.len(), 13).iter().map(|f| f[1]).collect();
+        let dw_a = op.apply(&dw_s).unwrap();
+        let (ws, wa): (f64, f64) =
+            (dw_s.iter().zip(&f_s).map(|(x, y)| x * y).sum(), dw_a.iter().zip(&f_a).map(|(x, y)| x * y).sum());
+        assert!((ws - wa).abs() < 1e-12 * ws.abs().max(1.0));
+    }
+}
+
+/// A swept, dihedral stick axis and aerodynamic points on chordwise offsets.
+fn stick() -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let s: Vec<[f64; 3]> =
+        (0..9).map(|i| [0.3 * i as f64, i as f64, 0.05 * i as f64 + 0.01 * (i * i) as f64]).collect();
+    let mut rng = Rng(21);
+    let a = (0..80).map(|_| rng.point([-1.0, -0.5, -0.3], [3.5, 8.5, 1.2])).collect();
+    (s, a)
+}
+
+#[test]
+fn beam_spline_rigid_motion_loads_and_virtual_work() {
+    let (s, a) = stick();
+    for spline in [BeamSpline::linear(), BeamSpline::cubic()] {
+        let op = spline.operator(&s, &a).unwrap();
+        assert_eq!(op.layout(), Layout::Rigid6);
+        let u_s: Vec<[f64; 6]> = s
+            .iter()
+            .map(|x| {
+                let u = rigid(*x);
+                [u[0], u[1], u[2], THETA[0], THETA[1], THETA[2]]
+            })
+            .collect();
+        let exact: Vec<[f64; 3]> = a.iter().map(|x| rigid(*x)).collect();
+        let e = rel_err(&op.rigid6_displacements(&u_s).unwrap(), &exact);
+        assert!(e < 1e-12, "beam spline rigid motion error {e:e}");
+        // Grid forces and moments: Σ F and Σ (x × F + M) equal the aerodynamic resultant.
+        let f_a = forces(a.len(), 17);
+        let loads = op.rigid6_loads(&f_a).unwrap();
+        let ra = resultant(&a, &f_a);
+        let mut rs = resultant(&s, &loads.iter().map(|l| [l[0], l[1], l[2]]).collect::<Vec<_>>());
+        for l in &loads {
+            for k in 0..3 {
+                rs[3 + k] += l[3 + k];
+            }
+        }
+        let mag = ra.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..6 {
+            assert!((ra[k] - rs[k]).abs() < 1e-12 * mag, "beam resultant {k}: {} vs {}", ra[k], rs[k]);
+        }
+        let mut rng = Rng(5);
+        let du: Vec<[f64; 6]> = (0..s.len()).map(|_| [0; 6].map(|_: i32| rng.next() - 0.5)).collect();
+        let du_a = op.rigid6_displacements(&du).unwrap();
+        let ws: f64 = du.iter().flatten().zip(loads.iter().flatten()).map(|(x, y)| x * y).sum();
+        let wa: f64 = du_a.iter().flatten().zip(f_a.iter().flatten()).map(|(x, y)| x * y).sum();
+        assert!((ws - wa).abs() < 1e-12 * ws.abs().max(wa.abs()), "virtual work {ws} vs {wa}");
+    }
+}
+
+#[test]
+fn coupling_of_two_surfaces_is_rigid_and_conservative() {
+    // A wing (coplanar grids, TPS) and a fin (3-D cloud, MLS) each driven by its own grids.
+    let (wing_s, wing_a) = tilted_plane(6, 8, 30, 6);
+    let (fin_s, fin_a) = cloud(40, 25, 8);
+    let s: Vec<[f64; 3]> = wing_s.iter().chain(&fin_s).copied().collect();
+    // Interleave the aerodynamic points so that the scatter is exercised.
+    let mut a = Vec::new();
+    let (mut ids_w, mut ids_f) = (Vec::new(), Vec::new());
+    for j in 0..wing_a.len().max(fin_a.len()) {
+        if let Some(p) = wing_a.get(j) {
+            ids_w.push(a.len());
+            a.push(*p);
+        }
+        if let Some(p) = fin_a.get(j) {
+            ids_f.push(a.len());
+            a.push(*p);
+        }
+    }
+    let mut c = Coupling::new();
+    c.add(RadialBasis::thin_plate(), (0..wing_s.len()).collect(), ids_w.clone());
+    c.add(MovingLeastSquares::nearest(10, 1.5), (wing_s.len()..s.len()).collect(), ids_f.clone());
+    let global = c.assemble(&s, &a).unwrap();
+    let op = global.to_operator().unwrap();
+    check_scalar("coupling", &op, &s, &a, 1e-12, true);
+    // The sparse product agrees with the dense operator.
+    let x: Vec<f64> = s.iter().map(|p| p[0] - 2.0 * p[1]).collect();
+    let (y1, y2) = (global.apply(&x).unwrap(), op.apply(&x).unwrap());
+    assert!(y1.iter().zip(&y2).all(|(p, q)| (p - q).abs() < 1e-14));
+    let f: Vec<f64> = a.iter().map(|p| p[2]).collect();
+    let (g1, g2) = (global.apply_transpose(&f).unwrap(), op.apply_transpose(&f).unwrap());
+    assert!(g1.iter().zip(&g2).all(|(p, q)| (p - q).abs() < 1e-14));
+    // The wing's aerodynamic points do not see the fin's grids.
+    let d = global.to_dense();
+    for &j in &ids_w {
+        assert!((wing_s.len()..s.len()).all(|i| d[(j, i)] == 0.0));
+    }
+    // A point left out, a point twice, a grid that does not exist.
+    let mut c = Coupling::new();
+    c.add(NearestNeighbour, vec![0, 1], vec![0]);
+    assert_eq!(c.assemble(&s, &a[..2]).unwrap_err(), InterfaceError::Unassigned { index: 1 });
+    c.add(NearestNeighbour, vec![2], vec![1, 0]);
+    assert_eq!(c.assemble(&s, &a[..2]).unwrap_err(), InterfaceError::AssignedTwice { index: 0, first: 0, second: 1 });
+    let mut c = Coupling::new();
+    c.add(NearestNeighbour, vec![0, 999], vec![0]);
+    let e = c.assemble(&s, &a[..1]).unwrap_err();
+    assert!(e.to_string().contains("structural point index 999 is out of range"), "{e}");
 }
