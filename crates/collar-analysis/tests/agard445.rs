@@ -1,4 +1,4 @@
-//! AGARD 445.6 weakened wing: the orthotropic plate model of `examples/agard445` (its first four
+//! AGARD 445.6 weakened wing: the orthotropic plate model of `examples/agard445` (its first six
 //! modes), the infinite-plate spline from the plate's grids to the doublet-lattice boxes, the GAF
 //! at the experimental Mach numbers, and PK flutter at the experimental densities, against the
 //! experimental flutter speed index FSI = V_F / (b_s ω_α √μ) and frequency ratio ω_F/ω_α
@@ -27,7 +27,7 @@ const TESTS: [(f64, f64, f64, f64, f64); 3] = [
 fn flutter_index(mach: f64, rho: f64, mu: f64) -> (f64, f64) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/agard445/wing.json");
     let fe = collar_structure::fe::file::read(&path).unwrap().model;
-    let nm = 4;
+    let nm = 6;
     let sol = fe.modes(&ModeOptions::new(nm), [0.0; 3]).unwrap();
     let modal = ModalModel::from_solution(&fe, &sol, None);
     let structure = modal.to_generalized().unwrap();

@@ -299,17 +299,41 @@ pub(crate) fn parameter_name(sweep: &Sweep) -> &'static str {
 
 /// Classify the crossing between two roots of a branch, if σ changes sign.
 pub(crate) fn crossing_kind(a: c64, b: c64, zero_frequency: f64) -> Option<CrossingKind> {
+    // A band of 1e-9 |s| around σ = 0 counts as neutral: a mode that the aerodynamics does not
+    // touch (an in-plane mode of a plate, say) and that has no structural damping sits at σ = 0 up
+    // to round-off, which must not read as a string of crossings.
+    let band = NEUTRAL_BAND * a.norm().max(b.norm());
     let (ga, gb) = (a.re, b.re);
-    if ga < 0.0 && gb >= 0.0 {
+    if ga < -band && gb >= -band {
         if a.im.abs().max(b.im.abs()) <= zero_frequency {
             Some(CrossingKind::Divergence)
         } else {
             Some(CrossingKind::Flutter)
         }
-    } else if ga >= 0.0 && gb < 0.0 && a.im.abs().min(b.im.abs()) > zero_frequency {
+    } else if ga > band && gb <= band && a.im.abs().min(b.im.abs()) > zero_frequency {
         Some(CrossingKind::Stabilizing)
     } else {
         None
+    }
+}
+
+/// Relative size of the neutral band around σ = 0 in [`crossing_kind`].
+const NEUTRAL_BAND: f64 = 1e-9;
+
+#[cfg(test)]
+mod crossing_tests {
+    use super::*;
+
+    #[test]
+    fn round_off_around_zero_damping_is_not_a_crossing() {
+        let w = 900.0;
+        let noise = [c64::new(-3e-13, w), c64::new(2e-13, w), c64::new(-1e-12, w)];
+        for pair in noise.windows(2) {
+            assert_eq!(crossing_kind(pair[0], pair[1], 1e-6), None);
+        }
+        assert_eq!(crossing_kind(c64::new(-0.5, w), c64::new(0.2, w), 1e-6), Some(CrossingKind::Flutter));
+        assert_eq!(crossing_kind(c64::new(0.5, w), c64::new(-0.2, w), 1e-6), Some(CrossingKind::Stabilizing));
+        assert_eq!(crossing_kind(c64::new(-0.5, 0.0), c64::new(0.2, 0.0), 1e-6), Some(CrossingKind::Divergence));
     }
 }
 
