@@ -320,23 +320,6 @@ pub(crate) fn crossing_kind(a: c64, b: c64, zero_frequency: f64) -> Option<Cross
 /// Relative size of the neutral band around σ = 0 in [`crossing_kind`].
 const NEUTRAL_BAND: f64 = 1e-9;
 
-#[cfg(test)]
-mod crossing_tests {
-    use super::*;
-
-    #[test]
-    fn round_off_around_zero_damping_is_not_a_crossing() {
-        let w = 900.0;
-        let noise = [c64::new(-3e-13, w), c64::new(2e-13, w), c64::new(-1e-12, w)];
-        for pair in noise.windows(2) {
-            assert_eq!(crossing_kind(pair[0], pair[1], 1e-6), None);
-        }
-        assert_eq!(crossing_kind(c64::new(-0.5, w), c64::new(0.2, w), 1e-6), Some(CrossingKind::Flutter));
-        assert_eq!(crossing_kind(c64::new(0.5, w), c64::new(-0.2, w), 1e-6), Some(CrossingKind::Stabilizing));
-        assert_eq!(crossing_kind(c64::new(-0.5, 0.0), c64::new(0.2, 0.0), 1e-6), Some(CrossingKind::Divergence));
-    }
-}
-
 /// Find `t` in [ta, tb] with `f(t).re = 0` by the Illinois false-position method, where `f`
 /// evaluates a root at `t` (given the bracketing roots), to relative tolerance `tol` in t.
 pub(crate) fn locate_crossing<F>(
@@ -403,4 +386,21 @@ pub(crate) fn interpolate(a: &RootPoint, b: &RootPoint, w: f64, sweep: &Sweep) -
 /// Sort crossings by sweep parameter.
 pub(crate) fn sort_crossings(c: &mut [Crossing]) {
     c.sort_by(|a, b| a.root.parameter.total_cmp(&b.root.parameter).then(a.mode.cmp(&b.mode)));
+}
+
+#[cfg(test)]
+mod crossing_tests {
+    use super::*;
+
+    #[test]
+    fn round_off_around_zero_damping_is_not_a_crossing() {
+        let w = 900.0;
+        let noise = [c64::new(-3e-13, w), c64::new(2e-13, w), c64::new(-1e-12, w)];
+        for pair in noise.windows(2) {
+            assert_eq!(crossing_kind(pair[0], pair[1], 1e-6), None);
+        }
+        assert_eq!(crossing_kind(c64::new(-0.5, w), c64::new(0.2, w), 1e-6), Some(CrossingKind::Flutter));
+        assert_eq!(crossing_kind(c64::new(0.5, w), c64::new(-0.2, w), 1e-6), Some(CrossingKind::Stabilizing));
+        assert_eq!(crossing_kind(c64::new(-0.5, 0.0), c64::new(0.2, 0.0), 1e-6), Some(CrossingKind::Divergence));
+    }
 }
