@@ -35,7 +35,12 @@ fn lookup<'a>(v: &'a serde_json::Value, dotted: &str) -> Option<&'a serde_json::
 
 /// Compare a summary with the expected.toml beside the case (or rewrite it with COLLAR_REBASELINE).
 fn compare_with_expected(case: &Path, summary: &serde_json::Value) {
-    let expected_path = case.parent().unwrap().join("expected.toml");
+    compare_with(case, "expected.toml", summary);
+}
+
+/// Compare a summary with the named expectations file beside the case.
+fn compare_with(case: &Path, expected_name: &str, summary: &serde_json::Value) {
+    let expected_path = case.parent().unwrap().join(expected_name);
     let text = std::fs::read_to_string(&expected_path).unwrap();
     let expected: toml::Table = toml::from_str(&text).unwrap();
     let tol = expected["relative_tolerance"].as_float().unwrap();
@@ -506,4 +511,28 @@ fn mesh_info_quality_convert() {
     let out = collar(&["mesh", "info", "bad.msh"], dir.path());
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("bad.msh"), "{}", stderr(&out));
+}
+
+/// AGARD 445.6 flutter through the case file (finite-element modes, infinite-plate spline,
+/// doublet lattice, PK and root tracking) at the experimental points of shared/reference/agard445.md:
+/// the flutter speed index FSI = V_F / (b_s ω_α √μ) within 5 % of the experiment at M = 0.499 and
+/// 0.678 and within 8 % at 0.901 (Yates, AGARD R-765), both methods agreeing.
+#[test]
+fn agard_445_flutter_cases() {
+    for (m, mu, fsi) in [("0499", 33.465, 0.4459), ("0678", 68.753, 0.4174), ("0901", 143.92, 0.3700)] {
+        let dir = tempfile::tempdir().unwrap();
+        let case = root().join(format!("examples/agard445/flutter-m{m}.toml"));
+        let out = collar(&["run", case.to_str().unwrap(), "--out", dir.path().to_str().unwrap()], dir.path());
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+        compare_with(&case, &format!("expected-m{m}.toml"), &summary);
+        let v = summary["flutter"]["speed_m_s"].as_f64().unwrap();
+        let v_rt = summary["methods"]["root_tracking"]["flutter"]["speed_m_s"].as_f64().unwrap();
+        assert!((v / v_rt - 1.0).abs() < 1e-6, "PK {v} vs root tracking {v_rt}");
+        let got = v / (0.2794 * 239.3 * f64::sqrt(mu));
+        let tol = if m == "0901" { 0.08 } else { 0.05 };
+        assert!((got / fsi - 1.0).abs() < tol, "M = 0.{m}: FSI {got} vs {fsi}");
+    }
 }

@@ -320,6 +320,11 @@ pub(crate) fn crossing_kind(a: c64, b: c64, zero_frequency: f64) -> Option<Cross
 /// Relative size of the neutral band around σ = 0 in [`crossing_kind`].
 const NEUTRAL_BAND: f64 = 1e-9;
 
+/// A root with growing amplitude beyond the neutral band.
+pub(crate) fn unstable(s: c64) -> bool {
+    s.re > NEUTRAL_BAND * s.norm()
+}
+
 /// Find `t` in [ta, tb] with `f(t).re = 0` by the Illinois false-position method, where `f`
 /// evaluates a root at `t` (given the bracketing roots), to relative tolerance `tol` in t.
 pub(crate) fn locate_crossing<F>(

@@ -117,7 +117,7 @@ pub fn pk(
     let mut solution = FlutterSolution { method: Method::Pk, branches: vec![], crossings: vec![], warnings: vec![] };
     for r in results {
         let (b, c) = r?;
-        if b.points[0].s.re > 0.0 {
+        if super::unstable(b.points[0].s) {
             solution.warnings.push(format!("mode {} is already unstable at the start of the sweep", b.mode));
         }
         solution.branches.push(b);

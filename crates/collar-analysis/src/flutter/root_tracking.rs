@@ -274,7 +274,7 @@ impl Tracker<'_> {
         )?;
         let first = at_t0.expect("continuation reaches its last target");
         let mut warnings = Vec::new();
-        if first.s.re > 0.0 {
+        if super::unstable(first.s) {
             warnings.push(format!(
                 "mode {} is already unstable at the start of the sweep ({} = {t0})",
                 self.mode,

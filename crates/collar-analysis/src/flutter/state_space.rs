@@ -155,7 +155,7 @@ pub fn state_space(
     sort_crossings(&mut crossings);
     let mut warnings = Vec::new();
     for b in &branches {
-        if b.points[0].s.re > 0.0 {
+        if super::unstable(b.points[0].s) {
             warnings.push(format!("mode {} is already unstable at the start of the sweep", b.mode));
         }
     }

@@ -375,12 +375,16 @@ fn positive(d: &mut Diagnostics<'_>, key: &str, v: f64, what: &str) -> bool {
 }
 
 /// The structure, and its typical-section parameters when it is one.
+/// A validated structure: the generalized model, the typical section it came from, or the modal
+/// model (with mode shapes at grids) it came from.
+type Structure = (GeneralizedModel, Option<TypicalSection>, Option<collar_structure::fe::modal::ModalModel>);
+
 fn validate_structure(
     d: &mut Diagnostics<'_>,
     base: &Path,
     raw: &RawStructure,
     sweep: Option<&Sweep>,
-) -> Option<(GeneralizedModel, Option<TypicalSection>)> {
+) -> Option<Structure> {
     match raw {
         RawStructure::Matrices(m) => {
             let mass = matrix(d, base, "structure", "mass", &m.mass, &m.mass_file);
@@ -436,7 +440,7 @@ fn validate_structure(
                 },
                 None => model,
             };
-            Some((model, None))
+            Some((model, None, None))
         }
         RawStructure::FiniteElement(raw) => {
             let fe = finite_element(d, base, raw)?;
@@ -446,7 +450,7 @@ fn validate_structure(
                 fe.damping_ratios.as_deref(),
             );
             match modal.to_generalized() {
-                Ok(g) => Some((g, None)),
+                Ok(g) => Some((g, None, Some(modal))),
                 Err(e) => {
                     d.at("structure.model", e.to_string());
                     None
@@ -463,8 +467,11 @@ fn validate_structure(
                 }
             };
             let parsed: Result<collar_structure::fe::modal::ModalModel, _> = serde_json::from_str(&text);
-            match parsed.map_err(|e| e.to_string()).and_then(|m| m.to_generalized().map_err(|e| e.to_string())) {
-                Ok(g) => Some((g, None)),
+            match parsed
+                .map_err(|e| e.to_string())
+                .and_then(|m| Ok((m.to_generalized().map_err(|e| e.to_string())?, m)))
+            {
+                Ok((g, m)) => Some((g, None, Some(m))),
                 Err(e) => {
                     d.at("structure.file", format!("{}: {e}", file.display()));
                     None
@@ -570,7 +577,7 @@ fn validate_structure(
                 mass,
             };
             match ts.model() {
-                Ok(m) => Some((m, Some(ts))),
+                Ok(m) => Some((m, Some(ts), None)),
                 Err(e) => {
                     let key = match &e {
                         StructureError::InvalidParameter { name, .. } => format!("structure.{name}"),
@@ -588,7 +595,7 @@ fn validate_aero(
     d: &mut Diagnostics<'_>,
     base: &Path,
     raw: &RawAero,
-    structure: &Option<(GeneralizedModel, Option<TypicalSection>)>,
+    structure: &Option<Structure>,
     mach: Option<f64>,
 ) -> Option<AeroModel> {
     let n = structure.as_ref().map(|s| s.0.size());
@@ -698,8 +705,11 @@ fn validate_aero(
             Theodorsen::new(b, a, r.span_m).map(AeroModel::Theodorsen).map_err(|e| d.at("aero", e.to_string())).ok()
         }
         RawAero::DoubletLattice(r) => {
-            two(d, "`doublet-lattice`");
-            let model = doublet_lattice(d, r, mach).map(|(t, l)| {
+            let shapes = structure.as_ref().and_then(|s| s.2.as_ref());
+            if shapes.is_none() {
+                two(d, "`doublet-lattice`");
+            }
+            let model = doublet_lattice(d, r, mach, shapes).map(|(t, l)| {
                 AeroModel::DoubletLattice(TabulatedAero::new(t, Interpolation::CubicSpline), Box::new(l))
             })?;
             fit(d, model, &r.rational_approximation)
@@ -784,6 +794,7 @@ fn doublet_lattice(
     d: &mut Diagnostics<'_>,
     r: &RawDoubletLattice,
     analysis_mach: Option<f64>,
+    shapes: Option<&collar_structure::fe::modal::ModalModel>,
 ) -> Option<(GafTable, Lattice)> {
     use collar_aero::lattice::dlm::KernelApproximation;
     use collar_aero::lattice::gaf::{BoxModes, GafOptions, generalized_forces};
@@ -829,12 +840,21 @@ fn doublet_lattice(
         return None;
     }
     let lattice = Lattice::new(surfaces).map_err(|e| d.at("aero.surfaces", e.to_string())).ok()?;
-    let pivot = glam::DVec3::new(r.pitch_axis_x_m, 0.0, 0.0);
-    // Structural coordinates: h positive down, θ nose up (a positive rotation about +y).
-    let modes = BoxModes::from_displacement_field(&lattice, vec!["h".into(), "theta".into()], |j, p| match j {
-        0 => -glam::DVec3::Z,
-        _ => glam::DVec3::Y.cross(p - pivot),
-    });
+    let modes = match shapes {
+        Some(m) => splined_modes(d, r, &lattice, m)?,
+        None => {
+            let Some(x) = r.pitch_axis_x_m else {
+                d.at("aero.pitch_axis_x_m", "a rigid pitch–plunge structure needs the pitch axis `pitch_axis_x_m`");
+                return None;
+            };
+            let pivot = glam::DVec3::new(x, 0.0, 0.0);
+            // Structural coordinates: h positive down, θ nose up (a positive rotation about +y).
+            BoxModes::from_displacement_field(&lattice, vec!["h".into(), "theta".into()], |j, p| match j {
+                0 => -glam::DVec3::Z,
+                _ => glam::DVec3::Y.cross(p - pivot),
+            })
+        }
+    };
     let mut options = GafOptions::new(0.5 * r.reference_chord_m);
     options.approximation = match r.kernel {
         RawKernel::Quartic => KernelApproximation::Quartic,
@@ -849,6 +869,48 @@ fn doublet_lattice(
     let table =
         generalized_forces(&lattice, &modes, r.mach, ks, options).map_err(|e| d.at("aero", e.to_string())).ok()?;
     Some((table, lattice))
+}
+
+/// Mode shapes carried from the structural grids to the boxes by a spline: the displacement
+/// along each box's normal at its load and collocation points, and the streamwise slope by central
+/// differences over 10⁻⁴ of the box chord.
+fn splined_modes(
+    d: &mut Diagnostics<'_>,
+    r: &RawDoubletLattice,
+    lattice: &Lattice,
+    modal: &collar_structure::fe::modal::ModalModel,
+) -> Option<collar_aero::lattice::gaf::BoxModes> {
+    use collar_interface::Spline;
+    let mut targets = Vec::with_capacity(4 * lattice.len());
+    for b in &lattice.boxes {
+        let dx = glam::DVec3::X * (1e-4 * b.chord);
+        for p in [b.load_point, b.collocation, b.collocation + dx, b.collocation - dx] {
+            targets.push(p.to_array());
+        }
+    }
+    let grids = &modal.grid_positions;
+    let op = match r.spline {
+        RawSplineKind::InfinitePlate => collar_interface::ips::InfinitePlate::default().operator(grids, &targets),
+        RawSplineKind::ThinPlate => collar_interface::rbf::RadialBasis::thin_plate().operator(grids, &targets),
+    };
+    let op = op.map_err(|e| d.at("aero.spline", e.to_string())).ok()?;
+    let n = lattice.len();
+    let nm = modal.coordinates.len();
+    // Displacements of the sample points per mode (3 components each), then along the box normals.
+    let mut w = vec![vec![0.0; 4 * n]; nm];
+    for (m, shape) in modal.shapes.iter().enumerate() {
+        let u: Vec<[f64; 3]> = shape.iter().map(|s| [s[0], s[1], s[2]]).collect();
+        let ua = op.displacements(&u).map_err(|e| d.at("aero.spline", e.to_string())).ok()?;
+        for (i, v) in ua.iter().enumerate() {
+            w[m][i] = glam::DVec3::from(*v).dot(lattice.boxes[i / 4].normal);
+        }
+    }
+    Some(collar_aero::lattice::gaf::BoxModes {
+        names: modal.coordinates.clone(),
+        load: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b]),
+        collocation: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b + 1]),
+        slope: faer::Mat::from_fn(n, nm, |b, m| (w[m][4 * b + 2] - w[m][4 * b + 3]) / (2e-4 * lattice.boxes[b].chord)),
+    })
 }
 
 fn sweep_values(d: &mut Diagnostics<'_>, key: &str, v: &RawSweepValue) -> Option<Vec<f64>> {

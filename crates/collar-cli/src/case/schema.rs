@@ -339,10 +339,11 @@ pub enum RawSymmetry {
     Antisymmetric,
 }
 
-/// `[aero] kind = "doublet-lattice"`: GAF of a rigid pitch–plunge wing from collar's doublet
-/// lattice (steady VLM + oscillatory DLM), tabulated at `reduced_frequencies` and interpolated
-/// like a tabulated GAF. The structure's coordinates must be plunge h (m, positive down) and
-/// pitch θ (rad, nose up) about `pitch_axis_x_m`. The table is written to the results as `gaf.json`.
+/// `[aero] kind = "doublet-lattice"`: GAF from collar's doublet lattice (steady VLM + oscillatory
+/// DLM), tabulated at `reduced_frequencies` and interpolated like a tabulated GAF. With a
+/// finite-element or modal structure the mode shapes go from the structural grids to the boxes by
+/// `spline`; otherwise the structure's coordinates must be plunge h (m, positive down) and pitch θ
+/// (rad, nose up) about `pitch_axis_x_m`. The table is written to the results as `gaf.json`.
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawDoubletLattice {
@@ -355,8 +356,14 @@ pub struct RawDoubletLattice {
     pub reference_chord_m: f64,
     /// Reduced frequencies k to tabulate, increasing (include 0).
     pub reduced_frequencies: Vec<f64>,
-    /// x of the pitch axis in m (the pitch mode rotates about the line x = this, z = 0, along y).
-    pub pitch_axis_x_m: f64,
+    /// x of the pitch axis in m (the pitch mode rotates about the line x = this, z = 0, along y);
+    /// needed for a rigid pitch–plunge structure.
+    pub pitch_axis_x_m: Option<f64>,
+    /// The spline from the structural grids to the boxes, for structures with mode shapes:
+    /// "infinite-plate" (default; Harder & Desmarais) or "thin-plate" (3-D thin-plate RBF with
+    /// linear augmentation).
+    #[serde(default)]
+    pub spline: RawSplineKind,
     /// Kernel approximation: "quartic" (default) or "parabolic".
     #[serde(default)]
     pub kernel: RawKernel,
@@ -371,6 +378,17 @@ pub struct RawDoubletLattice {
     pub surfaces: Vec<RawLiftingSurface>,
     /// Replace the table by a rational function approximation (table `[aero.rational_approximation]`).
     pub rational_approximation: Option<RawRfa>,
+}
+
+/// The spline of a doublet lattice.
+#[derive(Debug, Clone, Copy, Default, Deserialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawSplineKind {
+    /// Infinite-plate spline on the structural grids' best-fit plane.
+    #[default]
+    InfinitePlate,
+    /// Thin-plate radial basis functions in 3-D.
+    ThinPlate,
 }
 
 /// `[aero.rational_approximation]`: fit Roger's rational function to the tabulated GAF
