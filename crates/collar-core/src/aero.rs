@@ -9,6 +9,11 @@
 //! [`FrequencyDomainAero::gaf_laplace`]; every other model gets the **PK approximation**
 //! `H(p) ≈ Re H(ik) + p · Im H(ik) / k` with `k = |Im p|` (Hassig 1971), which is exact on the
 //! imaginary axis and therefore at every flutter point.
+//!
+//! A **time-domain** model ([`TimeDomainAero`]) is stepped with a prescribed generalized-coordinate
+//! history instead and returns the generalized forces; a CFD solver on a deforming mesh is one,
+//! a state-space realization of a rational GAF another. Both use reduced time `τ = t V / L_a`, so
+//! `d/dτ` corresponds to `p` and the forces `Q/q∞` to `H(p) q`.
 
 use crate::error::AeroError;
 use crate::linalg::{CMat, RMat, split, to_complex};
@@ -35,6 +40,43 @@ pub trait FrequencyDomainAero: Send + Sync {
     fn rational(&self) -> Option<RationalGaf> {
         None
     }
+}
+
+/// A prescribed motion in generalized coordinates, sampled at reduced times `τ_n = n Δτ`,
+/// `n = 0 … N−1`, starting from rest (q = 0 before τ = 0). Derivatives are with respect to τ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrescribedMotion {
+    /// Sample spacing Δτ in reduced time (> 0).
+    pub dtau: f64,
+    /// q(τ_n): coordinates × samples.
+    pub q: RMat,
+    /// dq/dτ at the samples.
+    pub q_dot: RMat,
+    /// d²q/dτ² at the samples.
+    pub q_ddot: RMat,
+}
+
+impl PrescribedMotion {
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        self.q.ncols()
+    }
+}
+
+/// A time-domain aerodynamic model in generalized coordinates.
+///
+/// The model is driven by a prescribed motion from rest and returns `Q(τ_n)/q∞` at every sample
+/// (coordinates × samples). `respond` takes `&self`: every call is an independent run, so runs for
+/// different excitations can go in parallel.
+pub trait TimeDomainAero: Send + Sync {
+    /// A short name for messages.
+    fn name(&self) -> String;
+    /// Number of generalized coordinates.
+    fn size(&self) -> usize;
+    /// Aerodynamic reference length L_a in m (half the reference chord).
+    fn reference_length(&self) -> f64;
+    /// The generalized forces `Q(τ_n)/q∞` for a prescribed motion started from rest.
+    fn respond(&self, motion: &PrescribedMotion) -> Result<RMat, AeroError>;
 }
 
 /// The PK approximation `H(p) ≈ Re H(ik) + p · Im H(ik)/k`, `k = max(|Im p|, K_FLOOR)`.

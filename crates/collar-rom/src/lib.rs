@@ -5,6 +5,9 @@
 //! - [`rfa`]: rational function approximation in Roger's form, which turns a GAF table H(ik)
 //!   into a [`collar_core::aero::RationalGaf`] — exact in the Laplace variable, so state-space
 //!   flutter and time simulation apply.
+//! - [`state_space`]: the state-space aerodynamic model x' = A x + B [q; q'; q''] of a rational GAF,
+//!   stepped exactly in time (a [`collar_core::aero::TimeDomainAero`]) and evaluated exactly in frequency.
 #![warn(missing_docs)]
 
 pub mod rfa;
+pub mod state_space;
