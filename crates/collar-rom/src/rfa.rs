@@ -201,16 +201,26 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
     let mat = |c: usize| Mat::from_fn(n, n, |i, j| coeff(i * n + j, c));
     let gaf =
         RationalGaf { a0: mat(0), a1: mat(1), a2: mat(2), lags: (0..nl).map(|l| (lags[l], mat(3 + l))).collect() };
-    // Report.
+    let report = fit_report(table, lags, |p| gaf.eval(p))?;
+    Ok((gaf, report))
+}
+
+/// The fit report of an approximation `eval(p)` against the table (per entry and overall).
+pub(crate) fn fit_report(
+    table: &GafTable,
+    lags: Vec<f64>,
+    eval: impl Fn(faer::c64) -> collar_core::linalg::CMat,
+) -> Result<FitReport, RfaError> {
+    let n = table.coordinates.len();
+    let fits: Vec<_> = table.reduced_frequencies.iter().map(|&k| eval(faer::c64::new(0.0, k))).collect();
     let mut entry_error = Mat::<f64>::zeros(n, n);
     let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
     for i in 0..n {
         for j in 0..n {
             let (mut e, mut s) = (0.0_f64, 0.0_f64);
-            for (t, &k) in ks.iter().enumerate() {
+            for (t, f) in fits.iter().enumerate() {
                 let h = table.matrices[t][(i, j)];
-                let f = gaf.eval(faer::c64::new(0.0, k))[(i, j)];
-                e = e.max((f - h).norm());
+                e = e.max((f[(i, j)] - h).norm());
                 s = s.max(h.norm());
             }
             entry_error[(i, j)] = if s > 0.0 { e / s } else { 0.0 };
@@ -222,7 +232,7 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
         return Err(RfaError::Invalid("the fit is not finite (lag roots too close together?)".into()));
     }
     let overall_error = if scale > 0.0 { worst / scale } else { 0.0 };
-    Ok((gaf, FitReport { lags, entry_error, overall_error }))
+    Ok(FitReport { lags, entry_error, overall_error })
 }
 
 #[cfg(test)]
