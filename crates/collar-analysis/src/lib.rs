@@ -11,3 +11,4 @@
 #![warn(missing_docs)]
 
 pub mod flutter;
+pub mod static_aeroelastic;
