@@ -12,7 +12,6 @@ use collar_interface::Spline;
 use collar_interface::ips::InfinitePlate;
 use collar_structure::fe::eigen::ModeOptions;
 use collar_structure::fe::modal::ModalModel;
-use glam::DVec3;
 
 const B_S: f64 = 0.2794; // root semichord, m
 const OMEGA_ALPHA: f64 = 239.3; // rad/s
@@ -41,29 +40,16 @@ fn flutter_index(mach: f64, rho: f64, mu: f64) -> (f64, f64) {
         spanwise: Division::Uniform(12),
     }])
     .unwrap();
-    // Plate grids → boxes: w of each mode at the load and collocation points and the slope.
+    // Plate grids → the boxes' sample points by the infinite-plate spline, displacements along z.
     let grids: Vec<[f64; 3]> = fe.grids.iter().map(|g| g.position).collect();
-    let mut targets = Vec::new();
-    for b in &lattice.boxes {
-        let dx = 1e-4 * b.chord;
-        for p in [b.load_point, b.collocation, b.collocation + DVec3::X * dx, b.collocation - DVec3::X * dx] {
-            targets.push(p.to_array());
-        }
-    }
-    let op = InfinitePlate::default().operator(&grids, &targets).unwrap();
-    let w: Vec<Vec<f64>> = (0..nm)
-        .map(|m| op.apply(&(0..grids.len()).map(|g| sol.shapes[(6 * g + 2, m)]).collect::<Vec<_>>()).unwrap())
+    let op = InfinitePlate::default().operator(&grids, &BoxModes::sample_points(&lattice)).unwrap();
+    let samples: Vec<Vec<[f64; 3]>> = (0..nm)
+        .map(|m| {
+            let w: Vec<f64> = (0..grids.len()).map(|g| sol.shapes[(6 * g + 2, m)]).collect();
+            op.apply(&w).unwrap().into_iter().map(|w| [0.0, 0.0, w]).collect()
+        })
         .collect();
-    let n = lattice.len();
-    let modes = BoxModes {
-        names: modal.coordinates.clone(),
-        load: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b]),
-        collocation: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b + 1]),
-        slope: faer::Mat::from_fn(n, nm, |b, m| {
-            let dx = 1e-4 * lattice.boxes[b].chord;
-            (w[m][4 * b + 2] - w[m][4 * b + 3]) / (2.0 * dx)
-        }),
-    };
+    let modes = BoxModes::from_samples(&lattice, modal.coordinates[..nm].to_vec(), &samples).unwrap();
     let mut opts = GafOptions::new(B_S);
     opts.symmetry = Symmetry::Symmetric.into();
     let ks: Vec<f64> = vec![0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.6, 0.8];

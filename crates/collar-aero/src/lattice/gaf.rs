@@ -52,7 +52,47 @@ pub struct ControlSurface {
     pub hinge_axis: [f64; 3],
 }
 
+/// Streamwise step of the slope's central difference, relative to the box chord.
+const SLOPE_STEP: f64 = 1e-6;
+
 impl BoxModes {
+    /// The points at which mode shapes are sampled, four per box: the load point, the
+    /// collocation point, and the collocation point ± a small streamwise step (for the slope).
+    pub fn sample_points(lattice: &Lattice) -> Vec<[f64; 3]> {
+        lattice
+            .boxes
+            .iter()
+            .flat_map(|b| {
+                let dx = DVec3::X * (SLOPE_STEP * b.chord);
+                [b.load_point, b.collocation, b.collocation + dx, b.collocation - dx].map(|p| p.to_array())
+            })
+            .collect()
+    }
+
+    /// Modes from displacement vectors (m, basic axes) at [`BoxModes::sample_points`], one list
+    /// per coordinate: normal displacements at the load and collocation points, and the slope by
+    /// central differences.
+    pub fn from_samples(
+        lattice: &Lattice,
+        names: Vec<String>,
+        samples: &[Vec<[f64; 3]>],
+    ) -> Result<Self, LatticeError> {
+        let (n, m) = (lattice.len(), names.len());
+        if samples.len() != m || samples.iter().any(|s| s.len() != 4 * n) {
+            return Err(LatticeError::Surface {
+                surface: "modes".into(),
+                message: format!("expected {m} coordinates × {} sample points", 4 * n),
+            });
+        }
+        let h = |j: usize, i: usize| DVec3::from(samples[j][i]).dot(lattice.boxes[i / 4].normal);
+        let load = Mat::from_fn(n, m, |b, j| h(j, 4 * b));
+        let collocation = Mat::from_fn(n, m, |b, j| h(j, 4 * b + 1));
+        let slope = Mat::from_fn(n, m, |b, j| {
+            (h(j, 4 * b + 2) - h(j, 4 * b + 3)) / (2.0 * SLOPE_STEP * lattice.boxes[b].chord)
+        });
+        Ok(Self { names, load, collocation, slope })
+    }
+
     /// Modes from a function giving the displacement vector (m) of a point for each coordinate;
     /// the slope is taken by central differences over 1e-6 of the box chord.
     pub fn from_displacement_field(
@@ -60,15 +100,10 @@ impl BoxModes {
         names: Vec<String>,
         field: impl Fn(usize, DVec3) -> DVec3,
     ) -> Self {
-        let (n, m) = (lattice.len(), names.len());
-        let h = |j: usize, b: usize, p: DVec3| field(j, p).dot(lattice.boxes[b].normal);
-        let load = Mat::from_fn(n, m, |b, j| h(j, b, lattice.boxes[b].load_point));
-        let collocation = Mat::from_fn(n, m, |b, j| h(j, b, lattice.boxes[b].collocation));
-        let slope = Mat::from_fn(n, m, |b, j| {
-            let (p, dx) = (lattice.boxes[b].collocation, 1e-6 * lattice.boxes[b].chord);
-            (h(j, b, p + DVec3::X * dx) - h(j, b, p - DVec3::X * dx)) / (2.0 * dx)
-        });
-        Self { names, load, collocation, slope }
+        let points = Self::sample_points(lattice);
+        let samples: Vec<Vec<[f64; 3]>> =
+            (0..names.len()).map(|j| points.iter().map(|p| field(j, DVec3::from(*p)).to_array()).collect()).collect();
+        Self::from_samples(lattice, names, &samples).expect("one sample list per coordinate")
     }
 
     /// Rigid heave (z, m) and pitch (rad, nose up about `pivot`) of the whole lattice.

@@ -871,46 +871,28 @@ fn doublet_lattice(
     Some((table, lattice))
 }
 
-/// Mode shapes carried from the structural grids to the boxes by a spline: the displacement
-/// along each box's normal at its load and collocation points, and the streamwise slope by central
-/// differences over 10⁻⁴ of the box chord.
+/// Mode shapes carried from the structural grids to the boxes' sample points by a spline.
 fn splined_modes(
     d: &mut Diagnostics<'_>,
     r: &RawDoubletLattice,
     lattice: &Lattice,
     modal: &collar_structure::fe::modal::ModalModel,
 ) -> Option<collar_aero::lattice::gaf::BoxModes> {
+    use collar_aero::lattice::gaf::BoxModes;
     use collar_interface::Spline;
-    let mut targets = Vec::with_capacity(4 * lattice.len());
-    for b in &lattice.boxes {
-        let dx = glam::DVec3::X * (1e-4 * b.chord);
-        for p in [b.load_point, b.collocation, b.collocation + dx, b.collocation - dx] {
-            targets.push(p.to_array());
-        }
-    }
+    let targets = BoxModes::sample_points(lattice);
     let grids = &modal.grid_positions;
     let op = match r.spline {
         RawSplineKind::InfinitePlate => collar_interface::ips::InfinitePlate::default().operator(grids, &targets),
         RawSplineKind::ThinPlate => collar_interface::rbf::RadialBasis::thin_plate().operator(grids, &targets),
     };
     let op = op.map_err(|e| d.at("aero.spline", e.to_string())).ok()?;
-    let n = lattice.len();
-    let nm = modal.coordinates.len();
-    // Displacements of the sample points per mode (3 components each), then along the box normals.
-    let mut w = vec![vec![0.0; 4 * n]; nm];
-    for (m, shape) in modal.shapes.iter().enumerate() {
+    let mut samples = Vec::with_capacity(modal.shapes.len());
+    for shape in &modal.shapes {
         let u: Vec<[f64; 3]> = shape.iter().map(|s| [s[0], s[1], s[2]]).collect();
-        let ua = op.displacements(&u).map_err(|e| d.at("aero.spline", e.to_string())).ok()?;
-        for (i, v) in ua.iter().enumerate() {
-            w[m][i] = glam::DVec3::from(*v).dot(lattice.boxes[i / 4].normal);
-        }
+        samples.push(op.displacements(&u).map_err(|e| d.at("aero.spline", e.to_string())).ok()?);
     }
-    Some(collar_aero::lattice::gaf::BoxModes {
-        names: modal.coordinates.clone(),
-        load: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b]),
-        collocation: faer::Mat::from_fn(n, nm, |b, m| w[m][4 * b + 1]),
-        slope: faer::Mat::from_fn(n, nm, |b, m| (w[m][4 * b + 2] - w[m][4 * b + 3]) / (2e-4 * lattice.boxes[b].chord)),
-    })
+    BoxModes::from_samples(lattice, modal.coordinates.clone(), &samples).map_err(|e| d.at("aero", e.to_string())).ok()
 }
 
 fn sweep_values(d: &mut Diagnostics<'_>, key: &str, v: &RawSweepValue) -> Option<Vec<f64>> {

@@ -37,14 +37,13 @@ impl FeModel {
         if let Some(v) = (0..loads.ncols()).flat_map(|j| loads.col(j).iter().copied()).find(|v| !v.is_finite()) {
             return Err(StructureError::Model(format!("a load is not finite ({v})")));
         }
-        let global = self.assemble_global()?;
         let a = self.assemble()?;
         let ff = a.reduction.restrict(loads);
         let llt = a.stiffness.sp_cholesky(Side::Lower).map_err(|_| self.mechanism(&a.stiffness, None, &a.dofs))?;
         check_mechanism(self, &a.stiffness, &llt, &a.dofs)?;
         let uf = llt.solve(&ff);
         let ug = a.reduction.expand(uf.as_ref());
-        let constraint_forces = multiply(&global.stiffness, ug.as_ref()) - loads;
+        let constraint_forces = multiply(&a.global.stiffness, ug.as_ref()) - loads;
         Ok(StaticSolution { displacements: ug, constraint_forces, auto_constrained: a.auto_constrained })
     }
 
@@ -140,13 +139,8 @@ fn check_mechanism(
 ) -> Result<(), StructureError> {
     let d = diagonal(k);
     let n = d.len();
-    let mut seed = 0x1234_5678_9abc_def1u64;
-    let mut v = Mat::from_fn(n, 1, |_, _| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    });
+    let mut rng = super::eigen::Random(0x1234_5678_9abc_def1);
+    let mut v = Mat::from_fn(n, 1, |_, _| rng.next());
     let mut mu = f64::INFINITY;
     for _ in 0..4 {
         // w = K⁻¹ D v, then D-normalize.
