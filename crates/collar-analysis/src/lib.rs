@@ -13,9 +13,15 @@
 //!   (direct, staged Newton–Raphson, rigid/restrained/unrestrained derivatives).
 //! - [`gust`]: CS-25 discrete 1 − cos gusts and von Kármán turbulence on a linear aeroelastic
 //!   system (time and frequency domain).
+//! - [`ase`]: aeroservoelasticity — the plant with actuators, sensors and a control law as one
+//!   linear system (closed-loop roots, V–g, margins), time simulation with saturation, rate
+//!   limits and freeplay, and the PI flutter-suppressor design.
+//! - [`optimize`]: seeded genetic algorithm and Nelder–Mead for design and model updating.
 #![warn(missing_docs)]
 
+pub mod ase;
 pub mod flutter;
 pub mod gust;
+pub mod optimize;
 pub mod static_aeroelastic;
 pub mod trim;
