@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod identification;
+mod lstsq;
 pub mod minimum_state;
 pub mod rfa;
 pub mod state_space;

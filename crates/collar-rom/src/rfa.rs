@@ -9,7 +9,10 @@
 //! `A0 − k² A2 + Σ A_j k² / (k² + β_j²)` and the imaginary part `k A1 + Σ A_j k β_j / (k² + β_j²)`.
 //! All entries share the same design matrix, factored once (QR). By default the fit is exact at
 //! k = 0 (A0 = Re H(0), the steady aerodynamic stiffness that decides divergence and trim), which
-//! needs k = 0 in the table. The residual is reported per entry and overall.
+//! needs k = 0 in the table. Optionally it is exact at one more reduced frequency k_c as well
+//! (`exact_at_k`, e.g. near the flutter frequency): two linear constraints per entry (Re and Im at
+//! k_c), imposed by eliminating them in their null space, so they hold to round-off. The residual
+//! is reported per entry and overall ([`FitReport`]).
 
 use collar_aero::GafTable;
 use collar_core::aero::RationalGaf;
@@ -25,19 +28,51 @@ pub struct RogerOptions {
     pub lags: Vec<f64>,
     /// Make the fit exact at k = 0 (the table must contain k = 0).
     pub exact_at_zero: bool,
+    /// Make the fit exact at this reduced frequency k_c > 0 too (within the tabulated range; the
+    /// tabulated value there, or the table's natural cubic spline between tabulated points).
+    pub exact_at_k: Option<f64>,
 }
 
 impl RogerOptions {
     /// Options with the given lag roots (exact at k = 0).
     pub fn with_lags(lags: Vec<f64>) -> Self {
-        Self { lags, exact_at_zero: true }
+        Self { lags, exact_at_zero: true, exact_at_k: None }
     }
 }
 
 impl Default for RogerOptions {
     fn default() -> Self {
-        Self { lags: Vec::new(), exact_at_zero: true }
+        Self { lags: Vec::new(), exact_at_zero: true, exact_at_k: None }
     }
+}
+
+/// Roots that coincide (relative 1e-9) make the lag terms linearly dependent: an error naming them.
+pub(crate) fn check_distinct(roots: &[f64], what: &str) -> Result<(), RfaError> {
+    let mut sorted = roots.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    match sorted.windows(2).find(|w| (w[1] - w[0]).abs() <= 1e-9 * w[0].abs().max(w[1].abs())) {
+        Some(w) => Err(RfaError::Invalid(format!("{what} must be distinct: {} appears twice", w[0]))),
+        None => Ok(()),
+    }
+}
+
+/// The tabulated GAF at k_c for an exact-at-k constraint: the table's matrix where k_c is
+/// tabulated, the natural cubic spline of the table between points; outside the range an error.
+pub(crate) fn value_at(table: &GafTable, k_c: f64) -> Result<collar_core::linalg::CMat, RfaError> {
+    use collar_core::aero::FrequencyDomainAero;
+    let ks = &table.reduced_frequencies;
+    let (lo, hi) = ks.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &k| (a.min(k), b.max(k)));
+    if !(k_c.is_finite() && k_c > 0.0 && k_c >= lo && k_c <= hi) {
+        return Err(RfaError::Invalid(format!(
+            "exact_at_k = {k_c} must be > 0 and within the tabulated range [{lo}, {hi}] (k = 0 is exact_at_zero)"
+        )));
+    }
+    if let Some(t) = ks.iter().position(|&k| (k - k_c).abs() <= 1e-12 * k_c) {
+        return Ok(table.matrices[t].clone());
+    }
+    collar_aero::TabulatedAero::new(table.clone(), collar_aero::Interpolation::CubicSpline)
+        .gaf(k_c)
+        .map_err(|e| RfaError::Invalid(format!("exact_at_k = {k_c}: {e}")))
 }
 
 /// The lag roots spread over the tabulated range: β_j = 1.7 k_max (j / (n + 1))², j = 1 … n
@@ -55,11 +90,22 @@ pub fn roger_optimized(
     exact_at_zero: bool,
     max_iterations: u64,
 ) -> Result<(RationalGaf, FitReport), RfaError> {
+    roger_optimized_with(table, start, &RogerOptions { exact_at_zero, ..Default::default() }, max_iterations)
+}
+
+/// [`roger_optimized`] with the constraints of `options` (its `lags` are ignored: the roots start
+/// at `start`).
+pub fn roger_optimized_with(
+    table: &GafTable,
+    start: &[f64],
+    options: &RogerOptions,
+    max_iterations: u64,
+) -> Result<(RationalGaf, FitReport), RfaError> {
     use argmin::core::{CostFunction, Error, Executor};
     use argmin::solver::neldermead::NelderMead;
     struct Cost<'a> {
         table: &'a GafTable,
-        exact: bool,
+        options: &'a RogerOptions,
     }
     impl CostFunction for Cost<'_> {
         type Param = Vec<f64>;
@@ -72,13 +118,17 @@ pub fn roger_optimized(
             sorted.sort_by(f64::total_cmp);
             let crowding: f64 = sorted.windows(2).map(|w| (1.2f64.ln() - (w[1] - w[0])).max(0.0)).sum();
             // Coincident roots make the least-squares problem singular: penalize, do not fail.
-            let err = roger(self.table, &RogerOptions { lags, exact_at_zero: self.exact })
+            let err = roger(self.table, &RogerOptions { lags, ..self.options.clone() })
                 .map_or(1e3, |(_, r)| r.worst_entry_error());
             Ok(err * (1.0 + 100.0 * crowding))
         }
     }
     if start.is_empty() || start.iter().any(|b| !(b.is_finite() && *b > 0.0)) {
         return Err(RfaError::Invalid("the starting lag roots must be finite and > 0".into()));
+    }
+    check_distinct(start, "the starting lag roots")?;
+    if let Some(k_c) = options.exact_at_k {
+        value_at(table, k_c)?;
     }
     let x0: Vec<f64> = start.iter().map(|b| b.ln()).collect();
     let mut simplex = vec![x0.clone()];
@@ -88,14 +138,14 @@ pub fn roger_optimized(
         simplex.push(v);
     }
     let solver = NelderMead::new(simplex).with_sd_tolerance(1e-8).map_err(|e| RfaError::Invalid(e.to_string()))?;
-    let res = Executor::new(Cost { table, exact: exact_at_zero }, solver)
+    let res = Executor::new(Cost { table, options }, solver)
         .configure(|s| s.max_iters(max_iterations))
         .run()
         .map_err(|e| RfaError::Invalid(format!("lag optimization failed: {e}")))?;
     let best = res.state().best_param.clone().unwrap_or(x0);
     let mut lags: Vec<f64> = best.iter().map(|x| x.exp()).collect();
     lags.sort_by(f64::total_cmp);
-    roger(table, &RogerOptions { lags, exact_at_zero })
+    roger(table, &RogerOptions { lags, ..options.clone() })
 }
 
 /// How well the fit reproduces the table.
@@ -134,6 +184,7 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
     if let Some(b) = lags.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
         return Err(RfaError::Invalid(format!("lag root β = {b} must be a finite number > 0")));
     }
+    check_distinct(&lags, "the lag roots β")?;
     let nl = lags.len();
     let unknowns = 3 + nl;
     let zero = ks.iter().position(|&k| k == 0.0);
@@ -191,7 +242,28 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
         let (i, j) = (e / n, e % n);
         value(r, i, j) - if fixed_a0 { a0[(i, j)] * basis(r, 0) } else { 0.0 }
     });
-    let x = design.qr().solve_lstsq(&rhs);
+    let x = match options.exact_at_k {
+        None => design.qr().solve_lstsq(&rhs),
+        Some(k_c) => {
+            let h = value_at(table, k_c)?;
+            // The design rows at k_c: Re (row 0) and Im (row 1), evaluated like the table's rows.
+            let at = |part: usize, c: usize| -> f64 {
+                let (re, im) = basis_at(k_c, &lags, c);
+                if part == 0 { re } else { im }
+            };
+            let c = Mat::from_fn(2, cols.len(), |r, c| at(r, cols[c]));
+            let d = Mat::from_fn(2, n * n, |r, e| {
+                let (i, j) = (e / n, e % n);
+                let v = if r == 0 { h[(i, j)].re } else { h[(i, j)].im };
+                v - if fixed_a0 { a0[(i, j)] * at(r, 0) } else { 0.0 }
+            });
+            crate::lstsq::constrained_lstsq(&design, &rhs, &c, &d).ok_or_else(|| {
+                RfaError::Invalid(format!(
+                    "the fit cannot be made exact at k = {k_c}: the constraints are inconsistent"
+                ))
+            })?
+        }
+    };
     let coeff = |e: usize, c: usize| -> f64 {
         match cols.iter().position(|&cc| cc == c) {
             Some(p) => x[(p, e)],
@@ -203,6 +275,20 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
         RationalGaf { a0: mat(0), a1: mat(1), a2: mat(2), lags: (0..nl).map(|l| (lags[l], mat(3 + l))).collect() };
     let report = fit_report(table, lags, |p| gaf.eval(p))?;
     Ok((gaf, report))
+}
+
+/// (Re, Im) of basis function c (A0, A1, A2, lags…) of Roger's form at p = ik.
+fn basis_at(k: f64, lags: &[f64], c: usize) -> (f64, f64) {
+    match c {
+        0 => (1.0, 0.0),
+        1 => (0.0, k),
+        2 => (-k * k, 0.0),
+        l => {
+            let b = lags[l - 3];
+            let d = k * k + b * b;
+            (k * k / d, k * b / d)
+        }
+    }
 }
 
 /// The fit report of an approximation `eval(p)` against the table (per entry and overall).
@@ -264,7 +350,7 @@ mod tests {
             reduced_frequencies: ks.clone(),
             matrices: ks.iter().map(|&k| exact.eval(c64::new(0.0, k))).collect(),
         };
-        let (fit, report) = roger(&table, &RogerOptions { lags, exact_at_zero: true }).unwrap();
+        let (fit, report) = roger(&table, &RogerOptions { lags, ..Default::default() }).unwrap();
         assert!(report.overall_error < 1e-12, "{}", report.overall_error);
         let p = c64::new(-0.3, 0.8);
         let d = &fit.eval(p) - &exact.eval(p);
@@ -305,5 +391,41 @@ mod tests {
         );
         assert!(best.overall_error < 0.01, "{}", best.overall_error);
         assert!(best.overall_error < default.overall_error);
+    }
+
+    /// Exact at k = 0 and at a chosen k_c (tabulated or between tabulated points) to 1e-10 of the
+    /// table's largest entry; the price is a somewhat larger error elsewhere. Bad k_c and
+    /// duplicated roots are clear errors.
+    #[test]
+    fn roger_exact_at_a_chosen_reduced_frequency() {
+        let t = Theodorsen::new(0.5, -0.2, 1.0).unwrap();
+        let ks: Vec<f64> = (0..=30).map(|i| 0.05 * i as f64).collect();
+        let table = GafTable::from_model(&t, 0.0, vec!["h".into(), "alpha".into()], &ks).unwrap();
+        let scale = table.matrices.iter().map(collar_core::linalg::max_abs_c).fold(0.0, f64::max);
+        let (_, free) = roger(&table, &RogerOptions::default()).unwrap();
+        for k_c in [ks[6], 0.37] {
+            let options = RogerOptions { exact_at_k: Some(k_c), ..Default::default() };
+            let (fit, report) = roger(&table, &options).unwrap();
+            let target = value_at(&table, k_c).unwrap();
+            let e_c = collar_core::linalg::max_abs_c(&(&fit.eval(c64::new(0.0, k_c)) - &target)) / scale;
+            let e_0 = collar_core::linalg::max_abs_c(&(&fit.eval(c64::new(0.0, 0.0)) - &table.matrices[0])) / scale;
+            eprintln!(
+                "k_c = {k_c}: error at k_c {e_c:.1e}, at 0 {e_0:.1e}; overall {:.3e} (free {:.3e})",
+                report.overall_error, free.overall_error
+            );
+            assert!(e_c < 1e-10 && e_0 < 1e-10, "{e_c} {e_0}");
+            assert!(report.overall_error < 0.03, "{}", report.overall_error);
+        }
+        // Optimised lags keep the constraint.
+        let options = RogerOptions { exact_at_k: Some(0.3), ..Default::default() };
+        let (fit, _) = roger_optimized_with(&table, &default_lags(1.5, 4), &options, 100).unwrap();
+        let e_c = collar_core::linalg::max_abs_c(&(&fit.eval(c64::new(0.0, 0.3)) - &t.gaf(0.3).unwrap())) / scale;
+        assert!(e_c < 1e-10, "{e_c}");
+        for bad in [2.0, -0.1, 0.0] {
+            let e = roger(&table, &RogerOptions { exact_at_k: Some(bad), ..Default::default() }).unwrap_err();
+            assert!(e.to_string().contains("exact_at_k"), "{e}");
+        }
+        let e = roger(&table, &RogerOptions::with_lags(vec![0.2, 0.5, 0.2])).unwrap_err();
+        assert!(e.to_string().contains("distinct"), "{e}");
     }
 }
