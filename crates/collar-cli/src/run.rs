@@ -64,7 +64,9 @@ pub fn run_flutter(case: &Case) -> Result<Results, FlutterError> {
     Ok(Results { solutions, divergence, warnings })
 }
 
-/// Write `summary.json`, `vg.csv` and `vg.svg` into `out`.
+/// Write `summary.json`, `vg.csv` and `vg.svg` into `out` (and the fit report `rfa.csv`,
+/// `rfa-entries.csv`, `rfa.svg` of a rational approximation; `gaf.json`, `lattice.vtk` of a
+/// doublet lattice).
 pub fn write_results(case: &Case, results: &Results, out: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(out)?;
     let s = serde_json::to_string_pretty(&summary(case, results)).map_err(std::io::Error::other)?;
@@ -75,6 +77,15 @@ pub fn write_results(case: &Case, results: &Results, out: &Path) -> std::io::Res
     let title = if case.title.is_empty() { "flutter".to_string() } else { case.title.clone() };
     let svg = vg_svg(&results.solutions, &case.analysis.sweep, &title).map_err(std::io::Error::other)?;
     write_atomic(&out.join("vg.svg"), svg.as_bytes())?;
+    if let crate::case::AeroModel::Fitted { rational, source, report, method, .. } = &case.aero
+        && let crate::case::AeroModel::Tabulated(t) | crate::case::AeroModel::DoubletLattice(t, _) = source.as_ref()
+    {
+        let files =
+            crate::output::rfa::rfa_files(t.table(), rational, report, method).map_err(std::io::Error::other)?;
+        write_atomic(&out.join("rfa.csv"), files.points.as_bytes())?;
+        write_atomic(&out.join("rfa-entries.csv"), files.entries.as_bytes())?;
+        write_atomic(&out.join("rfa.svg"), files.svg.as_bytes())?;
+    }
     if let crate::case::AeroModel::DoubletLattice(t, lattice) = case.aero.source() {
         write_atomic(&out.join("gaf.json"), t.table().to_json().as_bytes())?;
         let vtk = collar_aero::lattice::vtk::lattice_vtk(lattice, &[]).map_err(std::io::Error::other)?;

@@ -72,13 +72,36 @@ fn check_example(case: &str) {
     if summary_kind(&dir.path().join("summary.json")) == "doublet-lattice" {
         // The doublet lattice's GAF table is part of the results, in the collar-gaf format.
         let t = collar_aero::GafTable::read(&dir.path().join("gaf.json")).unwrap();
-        assert_eq!(t.coordinates, ["h", "theta"]);
         let vtk = std::fs::read_to_string(dir.path().join("lattice.vtk")).unwrap();
-        assert!(vtk.starts_with("# vtk DataFile") && vtk.contains("POLYGONS 96 480"));
+        assert!(vtk.starts_with("# vtk DataFile"));
+        if case.ends_with("bact-dlm/open-loop.toml") {
+            assert_eq!(t.coordinates, ["h", "theta"]);
+            assert!(vtk.contains("POLYGONS 96 480"));
+        }
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
-    compare_with_expected(&case, &summary);
+    // Several cases in one folder: expected-<stem>.toml beside them.
+    let named = format!("expected-{}.toml", case.file_stem().unwrap().to_string_lossy());
+    if case.parent().unwrap().join(&named).is_file() {
+        compare_with(&case, &named, &summary);
+    } else {
+        compare_with_expected(&case, &summary);
+    }
+    if !summary["rational_approximation"].is_null() {
+        // The fit report: every k and entry, the per-entry errors and the comparison plot.
+        let n = summary["coordinates"].as_array().unwrap().len();
+        let points = std::fs::read_to_string(dir.path().join("rfa.csv")).unwrap();
+        assert!(points.starts_with("k,row,column,entry,tabulated_re,tabulated_im,fitted_re,fitted_im,error"));
+        let worst =
+            points.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap()).fold(0.0, f64::max);
+        let reported = summary["rational_approximation"]["worst_entry_error"].as_f64().unwrap();
+        assert!((worst / reported - 1.0).abs() < 1e-6, "{worst} vs {reported}");
+        let entries = std::fs::read_to_string(dir.path().join("rfa-entries.csv")).unwrap();
+        assert_eq!(entries.lines().count(), 1 + n * n);
+        let svg = std::fs::read_to_string(dir.path().join("rfa.svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("tabulated") && svg.contains("fitted"));
+    }
     // The V–g table has every method's branches at every sweep point.
     let csv = std::fs::read_to_string(dir.path().join("vg.csv")).unwrap();
     assert!(csv.starts_with("method,mode,speed_m_s,density_kg_m3,dynamic_pressure_pa,sigma_1_s,omega_rad_s"));
@@ -91,6 +114,8 @@ fn examples_reproduce_their_expected_results() {
     check_example("examples/bact/open-loop.toml");
     check_example("examples/typical-section/theodorsen.toml");
     check_example("examples/bact-dlm/open-loop.toml");
+    check_example("examples/rfa-dlm/roger.toml");
+    check_example("examples/rfa-dlm/minimum-state.toml");
 }
 
 /// The AGARD 445.6 plate model: its modes against the expected values, the reference FE
@@ -105,7 +130,27 @@ fn agard_445_plate_modes() {
     assert!(out.status.success(), "{}", stderr(&out));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
-    compare_with_expected(&case, &summary);
+    // Several cases in one folder: expected-<stem>.toml beside them.
+    let named = format!("expected-{}.toml", case.file_stem().unwrap().to_string_lossy());
+    if case.parent().unwrap().join(&named).is_file() {
+        compare_with(&case, &named, &summary);
+    } else {
+        compare_with_expected(&case, &summary);
+    }
+    if !summary["rational_approximation"].is_null() {
+        // The fit report: every k and entry, the per-entry errors and the comparison plot.
+        let n = summary["coordinates"].as_array().unwrap().len();
+        let points = std::fs::read_to_string(dir.path().join("rfa.csv")).unwrap();
+        assert!(points.starts_with("k,row,column,entry,tabulated_re,tabulated_im,fitted_re,fitted_im,error"));
+        let worst =
+            points.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap()).fold(0.0, f64::max);
+        let reported = summary["rational_approximation"]["worst_entry_error"].as_f64().unwrap();
+        assert!((worst / reported - 1.0).abs() < 1e-6, "{worst} vs {reported}");
+        let entries = std::fs::read_to_string(dir.path().join("rfa-entries.csv")).unwrap();
+        assert_eq!(entries.lines().count(), 1 + n * n);
+        let svg = std::fs::read_to_string(dir.path().join("rfa.svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("tabulated") && svg.contains("fitted"));
+    }
     let reference = [9.60, 38.17, 48.35, 91.54];
     for (i, r) in reference.iter().enumerate() {
         let f = summary["modes"][i]["frequency_hz"].as_f64().unwrap();
@@ -190,6 +235,8 @@ fn examples_pass_check() {
         "examples/bact/open-loop.toml",
         "examples/typical-section/theodorsen.toml",
         "examples/bact-dlm/open-loop.toml",
+        "examples/rfa-dlm/roger.toml",
+        "examples/rfa-dlm/minimum-state.toml",
         "examples/agard445/modes.toml",
         "examples/cantilever/modes.toml",
         "examples/stick-aircraft/modes.toml",
@@ -421,6 +468,54 @@ fn a_rational_approximation_enables_state_space_flutter() {
     // And within 1 % of the tabulated model's own flutter speed (examples/bact-dlm/expected.toml;
     // issue 8's acceptance for state-space flutter of an RFA; measured 0.3 %).
     assert!((v_rt / 116.10215842450303 - 1.0).abs() < 1e-2, "{v_rt}");
+}
+
+/// A minimum-state fit of the BACT DLM table (4 aerodynamic states, optimised poles, exact at
+/// k = 0 and at k = 0.1, near flutter) within 1 %; state-space flutter of it agrees with PK on the
+/// tabulated GAF (examples/bact-dlm/expected.toml) within 1 %.
+#[test]
+fn a_minimum_state_approximation_gives_state_space_flutter_within_one_percent_of_pk() {
+    let text = std::fs::read_to_string(root().join("examples/bact-dlm/open-loop.toml"))
+        .unwrap()
+        .replace(
+            "[[aero.surfaces]]",
+            "[aero.rational_approximation]\nmethod = \"minimum-state\"\nstates = 4\noptimize_lags = true\nexact_at_k = 0.1\n\n[[aero.surfaces]]",
+        )
+        .replace("methods = [\"root-tracking\", \"pk\"]", "methods = [\"state-space\"]");
+    let s = run_in(tempfile::tempdir().unwrap().path(), &text);
+    let rfa = &s["rational_approximation"];
+    assert_eq!(rfa["method"], "minimum-state");
+    assert_eq!(rfa["states"], 4);
+    let fit_error = rfa["overall_error"].as_f64().unwrap();
+    let v_ss = s["methods"]["state_space"]["flutter"]["speed_m_s"].as_f64().unwrap();
+    eprintln!("minimum state, 4 states: fit {fit_error:.3e}, state-space flutter {v_ss} m/s vs PK 116.102 m/s");
+    assert!(fit_error < 0.01, "{fit_error}");
+    assert!((v_ss / 116.10215842450303 - 1.0).abs() < 1e-2, "{v_ss}");
+}
+
+/// Bad `[aero.rational_approximation]` input names the key.
+#[test]
+fn bad_rational_approximations_are_clear_errors() {
+    let base = std::fs::read_to_string(root().join("examples/bact-dlm/open-loop.toml")).unwrap();
+    let with = |rfa: &str| {
+        base.replace("[[aero.surfaces]]", &format!("[aero.rational_approximation]\n{rfa}\n\n[[aero.surfaces]]"))
+    };
+    assert_clear_error(&with("lags = [0.1, -0.3]"), &["aero.rational_approximation.lags", "> 0", "-0.3"]);
+    assert_clear_error(&with("lags = [0.1, 0.3, 0.1]"), &["aero.rational_approximation.lags", "distinct"]);
+    assert_clear_error(
+        &with("method = \"minimum-state\"\npoles = [-0.1, 0.3]"),
+        &["aero.rational_approximation.poles", "< 0"],
+    );
+    assert_clear_error(
+        &with("method = \"minimum-state\"\npoles = [-0.2, -0.2]"),
+        &["aero.rational_approximation.poles", "distinct"],
+    );
+    assert_clear_error(&with("exact_at_k = 1.5"), &["aero.rational_approximation.exact_at_k", "[0, 1]"]);
+    assert_clear_error(&with("states = 4"), &["aero.rational_approximation.states", "minimum-state"]);
+    assert_clear_error(
+        &with("method = \"minimum-state\"\nlags = [0.2]"),
+        &["aero.rational_approximation.lags", "poles"],
+    );
 }
 
 #[test]

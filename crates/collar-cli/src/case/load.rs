@@ -754,33 +754,114 @@ fn validate_aero(
     }
 }
 
-/// Replace a tabulated model by its Roger fit when the case asks for one.
+/// Replace a tabulated model by its rational fit (Roger or minimum state) when the case asks for one.
 fn fit(d: &mut Diagnostics<'_>, model: AeroModel, rfa: &Option<RawRfa>) -> Option<AeroModel> {
+    use collar_rom::minimum_state::{MinimumStateOptions, default_poles, minimum_state, minimum_state_optimized};
     let Some(r) = rfa else { return Some(model) };
     let table = match &model {
         AeroModel::Tabulated(t) | AeroModel::DoubletLattice(t, _) => t.table().clone(),
         _ => return Some(model),
     };
-    let k_max = table.reduced_frequencies.iter().copied().fold(0.0, f64::max);
-    let lags = r.lags.clone().unwrap_or_else(|| collar_rom::rfa::default_lags(k_max.max(1e-3), r.lag_count));
-    let fitted = if r.optimize_lags {
-        collar_rom::rfa::roger_optimized(&table, &lags, r.exact_at_zero, 400)
-    } else {
-        let mut options = collar_rom::rfa::RogerOptions::with_lags(lags);
-        options.exact_at_zero = r.exact_at_zero;
-        collar_rom::rfa::roger(&table, &options)
+    let key = "aero.rational_approximation";
+    let ks = &table.reduced_frequencies;
+    let k_max = ks.iter().copied().fold(0.0, f64::max);
+    let k_min = ks.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut ok = true;
+    // The roots: positive lag roots β (Roger) or negative poles r (minimum state), distinct.
+    let mut roots = |name: &str, values: &Option<Vec<f64>>, sign: f64, rule: &str| {
+        let Some(v) = values else { return };
+        let at = format!("{key}.{name}");
+        if v.is_empty() {
+            d.at(&at, format!("`{name}` must not be empty"));
+            ok = false;
+        }
+        if let Some(x) = v.iter().find(|x| !(x.is_finite() && **x * sign > 0.0)) {
+            d.at(&at, format!("{name} must be {rule}; got {x}"));
+            ok = false;
+        }
+        let mut sorted = v.clone();
+        sorted.sort_by(f64::total_cmp);
+        if let Some(w) = sorted.windows(2).find(|w| (w[1] - w[0]).abs() <= 1e-9 * w[0].abs().max(w[1].abs())) {
+            d.at(&at, format!("{name} must be distinct: {} appears twice", w[0]));
+            ok = false;
+        }
     };
-    let (gaf, report) = match fitted {
+    roots("lags", &r.lags, 1.0, "> 0 (Roger's lag terms A_j p/(p + β_j) with β_j > 0)");
+    roots("poles", &r.poles, -1.0, "< 0 (stable aerodynamic states, R = diag(r_l) with r_l < 0)");
+    let minimum = r.method == RawRfaMethod::MinimumState;
+    if minimum && r.lags.is_some() {
+        d.at(&format!("{key}.lags"), "`lags` are Roger's; the minimum-state method takes `poles` (< 0) or `states`");
+        ok = false;
+    }
+    if !minimum && (r.poles.is_some() || r.states.is_some()) {
+        let k = if r.poles.is_some() { "poles" } else { "states" };
+        d.at(
+            &format!("{key}.{k}"),
+            format!("`{k}` is for method = \"minimum-state\"; Roger's fit takes `lags` or `lag_count`"),
+        );
+        ok = false;
+    }
+    if let (Some(p), Some(m)) = (&r.poles, r.states)
+        && p.len() != m
+    {
+        d.at(&format!("{key}.states"), format!("states = {m} but {} poles are given", p.len()));
+        ok = false;
+    }
+    if r.states == Some(0) || (!minimum && r.lag_count == 0 && r.lags.is_none()) {
+        let k = if minimum { "states" } else { "lag_count" };
+        d.at(&format!("{key}.{k}"), format!("`{k}` must be at least 1"));
+        ok = false;
+    }
+    if let Some(k_c) = r.exact_at_k
+        && !(k_c.is_finite() && k_c > 0.0 && k_c >= k_min && k_c <= k_max)
+    {
+        d.at(
+            &format!("{key}.exact_at_k"),
+            format!("exact_at_k = {k_c} must be > 0 and within the tabulated reduced frequencies [{k_min}, {k_max}]"),
+        );
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    let n = table.coordinates.len();
+    let fitted = if minimum {
+        let poles = r.poles.clone().unwrap_or_else(|| default_poles(k_max.max(1e-3), r.states.unwrap_or(4)));
+        let mut options = MinimumStateOptions::with_poles(poles.clone());
+        options.exact_at_zero = r.exact_at_zero;
+        options.exact_at_k = r.exact_at_k;
+        let f = if r.optimize_lags {
+            minimum_state_optimized(&table, &poles, &options, 400)
+        } else {
+            minimum_state(&table, &options)
+        };
+        f.map(|f| (f.gaf.to_rational(), f.report, "minimum-state", f.gaf.poles.len()))
+    } else {
+        let lags = r.lags.clone().unwrap_or_else(|| collar_rom::rfa::default_lags(k_max.max(1e-3), r.lag_count));
+        let mut options = collar_rom::rfa::RogerOptions::with_lags(lags.clone());
+        options.exact_at_zero = r.exact_at_zero;
+        options.exact_at_k = r.exact_at_k;
+        let f = if r.optimize_lags {
+            collar_rom::rfa::roger_optimized_with(&table, &lags, &options, 400)
+        } else {
+            collar_rom::rfa::roger(&table, &options)
+        };
+        f.map(|(g, rep)| {
+            let m = g.lags.len();
+            (g, rep, "roger", n * m)
+        })
+    };
+    let (gaf, report, method, states) = match fitted {
         Ok(x) => x,
         Err(e) => {
-            d.at("aero.rational_approximation", e.to_string());
+            d.at(key, e.to_string());
             return None;
         }
     };
-    let rational = Rational::new("roger fit", gaf, table.reference_length)
-        .map_err(|e| d.at("aero.rational_approximation", e.to_string()))
+    let rational = Rational::new(format!("{method} fit"), gaf, table.reference_length)
+        .map_err(|e| d.at(key, e.to_string()))
         .ok()?;
-    Some(AeroModel::Fitted { rational, source: Box::new(model), report })
+    Some(AeroModel::Fitted { rational, source: Box::new(model), report, method, states, exact_at_k: r.exact_at_k })
 }
 
 fn division(

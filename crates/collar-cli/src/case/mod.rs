@@ -204,6 +204,13 @@ pub enum AeroModel {
         source: Box<AeroModel>,
         /// How well.
         report: collar_rom::rfa::FitReport,
+        /// "roger" or "minimum-state".
+        method: &'static str,
+        /// Aerodynamic states of the fit's own realization (n per lag for Roger, one per pole
+        /// for minimum state).
+        states: usize,
+        /// The reduced frequency the fit is also exact at, if any.
+        exact_at_k: Option<f64>,
     },
 }
 

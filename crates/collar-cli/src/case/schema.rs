@@ -445,23 +445,51 @@ pub struct RawSpline {
     pub max_distance_m: Option<f64>,
 }
 
-/// `[aero.rational_approximation]`: fit Roger's rational function to the tabulated GAF
-/// (`H(p) ≈ A0 + A1 p + A2 p² + Σ A_j p/(p + β_j)`), which makes the state-space method apply.
+/// `[aero.rational_approximation]`: replace the tabulated GAF by a rational function fitted to it,
+/// which makes the state-space method apply. `method = "roger"` (Roger 1977):
+/// `H(p) ≈ A0 + A1 p + A2 p² + Σ_j A_j p/(p + β_j)`, n aerodynamic states per lag root (n
+/// coordinates); `method = "minimum-state"` (Karpel 1982): `H(p) ≈ A0 + A1 p + A2 p² + D (pI − R)⁻¹ E p`,
+/// `R = diag(r_l)`, one aerodynamic state per pole. Fit errors are per entry: max over k of
+/// |H_fit − H| divided by max over k of |H_ij|; the run writes `rfa.csv`, `rfa-entries.csv` and
+/// `rfa.svg`.
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawRfa {
-    /// Lag roots β_j > 0 (reduced-frequency units); default `lag_count` roots spread over the table.
+    /// "roger" (default) or "minimum-state".
+    #[serde(default)]
+    pub method: RawRfaMethod,
+    /// Roger: lag roots β_j > 0, distinct (reduced-frequency units); default `lag_count` roots
+    /// spread over the table.
     pub lags: Option<Vec<f64>>,
-    /// Number of default lag roots (β_j = 1.7 k_max (j/(n+1))², Tiffany & Adams 1988).
+    /// Roger: number of default lag roots (β_j = 1.7 k_max (j/(n+1))², Tiffany & Adams 1988).
     #[serde(default = "four")]
     pub lag_count: usize,
+    /// Minimum state: number of aerodynamic states m (default 4, or the number of `poles`).
+    pub states: Option<usize>,
+    /// Minimum state: the poles r_l < 0 of R, distinct (reduced-frequency units); default
+    /// r_l = −1.7 k_max (l/(m+1))².
+    pub poles: Option<Vec<f64>>,
     /// Make the fit exact at k = 0 (the table must contain k = 0).
     #[serde(default = "yes")]
     pub exact_at_zero: bool,
-    /// Optimize the lag roots (Nelder–Mead on log β, from the given or default roots) for the
-    /// smallest overall fitting error.
+    /// Make the fit exact at this reduced frequency too (e.g. near the flutter frequency): > 0
+    /// and within the tabulated range; between tabulated points the table's cubic spline.
+    pub exact_at_k: Option<f64>,
+    /// Optimize the lag roots (Roger) or poles (minimum state) by Nelder–Mead on their
+    /// logarithm, from the given or default ones, for the smallest largest per-entry error.
     #[serde(default)]
     pub optimize_lags: bool,
+}
+
+/// The form of a rational function approximation.
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawRfaMethod {
+    /// Roger's form: a lag matrix per root.
+    #[default]
+    Roger,
+    /// Karpel's minimum-state form.
+    MinimumState,
 }
 
 fn four() -> usize {

@@ -2,6 +2,7 @@
 
 pub mod modes_svg;
 pub mod plot;
+pub mod rfa;
 pub mod summary;
 pub mod vg;
 

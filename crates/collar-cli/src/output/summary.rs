@@ -106,9 +106,13 @@ pub fn summary(case: &Case, results: &Results) -> Value {
         warnings.extend(s.warnings.iter().map(|w| format!("{}: {w}", s.method.key())));
     }
     let rfa = match &case.aero {
-        crate::case::AeroModel::Fitted { report, .. } => json!({
+        crate::case::AeroModel::Fitted { report, method, states, exact_at_k, .. } => json!({
+            "method": method,
+            "states": states,
             "lags": report.lags,
+            "exact_at_k": exact_at_k,
             "overall_error": report.overall_error,
+            "worst_entry_error": report.worst_entry_error(),
         }),
         _ => Value::Null,
     };
