@@ -17,7 +17,10 @@
 //!   (m/s), `ẋ = A x + B w_g`, `y = C x + D w_g`, built from a generalized structural model, a
 //!   Roger rational aerodynamic model and the gust force column ([`GustSystem::aeroelastic`]);
 //!   simulated exactly for piecewise-linear inputs (first-order hold on the eigen-decomposition of
-//!   A), with frequency responses for the spectral analysis.
+//!   A), with frequency responses for the spectral analysis. [`GustSystem::lagged`] takes the
+//!   gust column as a rational function too ([`RationalGust`], fitted to the doublet lattice's
+//!   `Q_hg(ik)` with the motion's lag roots), and general outputs ([`GustOutputs`]: physical
+//!   displacements and accelerations, loads at monitoring stations).
 //!
 //! SI units throughout: m, s, m/s, Pa; angles in rad.
 
@@ -382,6 +385,197 @@ impl GustSystem {
             n0: (m2 / m0).sqrt() / (2.0 * PI),
             psd: omegas.iter().copied().zip(phi).collect(),
         }
+    }
+}
+
+/// The gust force column in a lag-only rational form (per unit q∞ and unit w_g/V):
+/// `G(p) = G₀ + Σ_j G_j p / (p + β_j)`. With β_j the lag roots of the motion's fit this is a
+/// fit of the tabulated DLM column `Q_hg(ik)` (`collar_rom::rfa::roger_matrices` with
+/// `quadratic = false`); the lags carry the gust-penetration delay across the surface (Küssner's
+/// ψ(s) = 1 − 0.5 e^{−0.13 s} − 0.5 e^{−s} is this form with G₀ = 1, G = −0.5, −0.5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RationalGust {
+    /// G₀ (rows × 1): the quasi-steady column, exact at k = 0.
+    pub g0: Mat<f64>,
+    /// (β_j, G_j), β_j > 0 in units of reduced frequency.
+    pub lags: Vec<(f64, Mat<f64>)>,
+}
+
+/// Outputs of a lagged gust system, p rows:
+/// `y = Y_q q + Y_a q̈ + q∞ [L₀ q + L₁ (L/V) q̇ + L₂ (L/V)² q̈ + Σ L_j z_j + L_g(p) w_g/V]`
+/// with z_j the lag states of the motion (`p/(p + β_j) q`); e.g. the coordinates (Y_q = I), a
+/// physical displacement or acceleration (a mode-shape row in Y_q or Y_a), or a load at a
+/// monitoring station (aerodynamic part in L, L_g; inertial part −S M Φ in Y_a).
+#[derive(Debug, Clone)]
+pub struct GustOutputs {
+    /// Y_q (p × n).
+    pub displacement: Mat<f64>,
+    /// Y_a (p × n).
+    pub acceleration: Mat<f64>,
+    /// L₀, L₁, L₂ and L_j (p × n each; lag roots those of the aerodynamic model).
+    pub aerodynamic: RationalGaf,
+    /// L_g (p × 1; lag roots those of the gust column).
+    pub aerodynamic_gust: RationalGust,
+}
+
+impl GustOutputs {
+    /// The n coordinates q, for an aerodynamic model with `lags` and a gust column with `gust_lags`.
+    pub fn coordinates(n: usize, lags: &[f64], gust_lags: &[f64]) -> Self {
+        GustOutputs {
+            displacement: Mat::identity(n, n),
+            acceleration: Mat::zeros(n, n),
+            aerodynamic: RationalGaf {
+                a0: Mat::zeros(n, n),
+                a1: Mat::zeros(n, n),
+                a2: Mat::zeros(n, n),
+                lags: lags.iter().map(|&b| (b, Mat::zeros(n, n))).collect(),
+            },
+            aerodynamic_gust: RationalGust {
+                g0: Mat::zeros(n, 1),
+                lags: gust_lags.iter().map(|&b| (b, Mat::zeros(n, 1))).collect(),
+            },
+        }
+    }
+
+    /// Number of outputs.
+    pub fn len(&self) -> usize {
+        self.displacement.nrows()
+    }
+
+    /// Whether there are no outputs.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl GustSystem {
+    /// The aeroelastic system with a rational gust column: as [`GustSystem::aeroelastic`], but
+    /// the gust force is `q∞ G(p) w_g / V` ([`RationalGust`]) and the outputs are `outputs`.
+    /// States `[q, q̇, z_1 … z_m, y_1 … y_l]`: the motion's lag states `ż_j = q̇ − (β_j V/L) z_j`
+    /// (n each; force `q∞ A_j z_j`) and the gust's `ẏ_j = (β_j V/L)(w_g − y_j)` (scalars;
+    /// `p/(p + β) w = w − y`, force `q∞ G_j (w_g − y_j)/V`).
+    pub fn lagged(
+        structure: &GeneralizedModel,
+        aero: &RationalGaf,
+        gust: &RationalGust,
+        outputs: &GustOutputs,
+        reference_length: f64,
+        speed: f64,
+        density: f64,
+    ) -> Result<Self, GustError> {
+        let n = structure.size();
+        let p = outputs.len();
+        let bad_gust = gust.g0.shape() != (n, 1) || gust.lags.iter().any(|(_, g)| g.shape() != (n, 1));
+        if aero.a0.shape() != (n, n) || bad_gust {
+            return Err(GustError::Invalid(format!(
+                "the structure has {n} coordinates; the aerodynamic model is {}×{} and the gust column {}×{}",
+                aero.a0.nrows(),
+                aero.a0.ncols(),
+                gust.g0.nrows(),
+                gust.g0.ncols()
+            )));
+        }
+        let o = outputs;
+        let shapes_ok = [&o.displacement, &o.acceleration, &o.aerodynamic.a0, &o.aerodynamic.a1, &o.aerodynamic.a2]
+            .into_iter()
+            .chain(o.aerodynamic.lags.iter().map(|l| &l.1))
+            .all(|m| m.shape() == (p, n))
+            && o.aerodynamic_gust.g0.shape() == (p, 1)
+            && o.aerodynamic_gust.lags.iter().all(|l| l.1.shape() == (p, 1));
+        let same_roots = |a: &[(f64, Mat<f64>)], b: &[(f64, Mat<f64>)]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.0 == y.0)
+        };
+        if !shapes_ok
+            || !same_roots(&o.aerodynamic.lags, &aero.lags)
+            || !same_roots(&o.aerodynamic_gust.lags, &gust.lags)
+        {
+            return Err(GustError::Invalid(format!(
+                "the outputs must be {p}×{n} (gust terms {p}×1) with the lag roots of the aerodynamic model and gust column"
+            )));
+        }
+        if !(speed > 0.0 && density > 0.0 && reference_length > 0.0) {
+            return Err(GustError::Invalid(format!(
+                "need speed > 0 (got {speed}), density > 0 (got {density}), L > 0 (got {reference_length})"
+            )));
+        }
+        if let Some((beta, _)) = aero.lags.iter().chain(&gust.lags).find(|(b, _)| b.is_nan() || *b <= 0.0) {
+            return Err(GustError::Invalid(format!("lag root {beta} must be > 0 (a stable lag −β < 0)")));
+        }
+        let q = 0.5 * density * speed * speed;
+        let r = reference_length / speed;
+        let m_eff = structure.mass() - &aero.a2 * (q * r * r);
+        let c_eff = structure.damping() - &aero.a1 * (q * r);
+        let k_eff = structure.stiffness() - &aero.a0 * q;
+        let m_inv = m_eff.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
+        if m_inv.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+            return Err(GustError::System("the effective mass M − q∞ A₂ (L/V)² is singular".into()));
+        }
+        let (ml, gl) = (aero.lags.len(), gust.lags.len());
+        let ns = 2 * n + ml * n + gl;
+        let goff = 2 * n + ml * n;
+        // The generalized force F = F_x x + F_w w_g (without the A₂ q̈ and A₁ q̇ terms, which are in M_eff, C_eff).
+        let mut fx = Mat::<f64>::zeros(n, ns);
+        let mut fw = Mat::<f64>::zeros(n, 1);
+        for i in 0..n {
+            for j in 0..n {
+                fx[(i, j)] = -k_eff[(i, j)];
+                fx[(i, n + j)] = -c_eff[(i, j)];
+            }
+            for (l, (_, aj)) in aero.lags.iter().enumerate() {
+                for j in 0..n {
+                    fx[(i, 2 * n + l * n + j)] = q * aj[(i, j)];
+                }
+            }
+            fw[(i, 0)] = q / speed * (gust.g0[(i, 0)] + gust.lags.iter().map(|(_, g)| g[(i, 0)]).sum::<f64>());
+            for (l, (_, g)) in gust.lags.iter().enumerate() {
+                fx[(i, goff + l)] = -q / speed * g[(i, 0)];
+            }
+        }
+        let acc_x = &m_inv * &fx;
+        let acc_w = &m_inv * &fw;
+        let mut a = Mat::<f64>::zeros(ns, ns);
+        let mut b = Mat::<f64>::zeros(ns, 1);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..ns {
+                a[(n + i, j)] = acc_x[(i, j)];
+            }
+            b[(n + i, 0)] = acc_w[(i, 0)];
+        }
+        for (l, (beta, _)) in aero.lags.iter().enumerate() {
+            let off = 2 * n + l * n;
+            for i in 0..n {
+                a[(off + i, n + i)] = 1.0;
+                a[(off + i, off + i)] = -beta / r;
+            }
+        }
+        for (l, (beta, _)) in gust.lags.iter().enumerate() {
+            a[(goff + l, goff + l)] = -beta / r;
+            b[(goff + l, 0)] = beta / r;
+        }
+        // Outputs: q̈ = acc_x x + acc_w w.
+        let yq = &o.displacement + &o.aerodynamic.a0 * q;
+        let yv = &o.aerodynamic.a1 * (q * r);
+        let ya = &o.acceleration + &o.aerodynamic.a2 * (q * r * r);
+        let mut c = &ya * &acc_x;
+        let mut d = &ya * &acc_w;
+        for i in 0..p {
+            for j in 0..n {
+                c[(i, j)] += yq[(i, j)];
+                c[(i, n + j)] += yv[(i, j)];
+            }
+            for (l, (_, lj)) in o.aerodynamic.lags.iter().enumerate() {
+                for j in 0..n {
+                    c[(i, 2 * n + l * n + j)] += q * lj[(i, j)];
+                }
+            }
+            let g = &o.aerodynamic_gust;
+            d[(i, 0)] += q / speed * (g.g0[(i, 0)] + g.lags.iter().map(|(_, x)| x[(i, 0)]).sum::<f64>());
+            for (l, (_, x)) in g.lags.iter().enumerate() {
+                c[(i, goff + l)] -= q / speed * x[(i, 0)];
+            }
+        }
+        Ok(GustSystem { a, b, c, d })
     }
 }
 

@@ -201,3 +201,102 @@ fn unstable_systems_and_bad_models_are_refused() {
     let e = GustSystem::aeroelastic(&model, &aero, &Mat::zeros(3, 1), la, 40.0, 1.225).unwrap_err();
     assert!(e.to_string().contains("gust column 3×1"), "{e}");
 }
+
+/// A high-aspect-ratio rectangular wing (chord 1 m, L_a = b = 0.5 m, half span 20 m with a
+/// symmetry wall: AR = 40) in rigid heave: the DLM gust column (gust reference at the leading
+/// edge) fitted by Roger's lag-only form with four lags is within 2 % of the table over
+/// 0 ≤ k ≤ 2, and the lift growth in a short 1 − cos gust (H = 5 chords) follows the
+/// convolution of the gust with Küssner's function ψ(s) = 1 − 0.5 e^{−0.13 s} − 0.5 e^{−s}
+/// (s in semichords), normalized by the quasi-steady lift, within 8 % of the peak (measured 7 %:
+/// finite span, the fit, Küssner's approximation); the quasi-steady column alone misses it by 47 %.
+#[test]
+fn lagged_gust_column_fits_the_lattice_and_follows_kussner() {
+    use collar_aero::lattice::gaf::{BoxModes, GafOptions, gust_column};
+    use collar_aero::{Division, Lattice, Surface, Symmetry};
+    use collar_analysis::gust::{GustOutputs, RationalGust};
+    use faer::c64;
+    let lattice = Lattice::new(vec![Surface {
+        name: "wing".into(),
+        root_leading_edge: [0.0, 0.0, 0.0],
+        root_chord: 1.0,
+        tip_leading_edge: [0.0, 20.0, 0.0],
+        tip_chord: 1.0,
+        chordwise: Division::Uniform(8),
+        spanwise: Division::Uniform(20),
+    }])
+    .unwrap();
+    let la = 0.5;
+    let mut options = GafOptions::new(la);
+    options.symmetry = Symmetry::Symmetric.into();
+    let modes = BoxModes::from_displacement_field(&lattice, vec!["heave".into()], |_, _| glam::DVec3::Z);
+    let ks: Vec<f64> = (0..=20).map(|i| 0.1 * i as f64).collect();
+    let table: Vec<collar_core::linalg::CMat> = ks
+        .iter()
+        .map(|&k| {
+            let col = gust_column(&lattice, &modes, 0.0, k, 0.0, options).unwrap();
+            Mat::from_fn(1, 1, |i, _| col[i])
+        })
+        .collect();
+    let lags = collar_rom::rfa::default_lags(2.0, 4);
+    let fit = collar_rom::rfa::roger_matrices(&ks, &table, &lags, true, false).unwrap();
+    let err = fit.entry_error(&ks, &table)[(0, 0)];
+    assert!(err < 0.02, "gust column fit error {err}");
+    // The phase lag is large (the gust takes two semichords to cross): over 45° at k = 2.
+    let phase = table.last().unwrap()[(0, 0)].arg() - table[0][(0, 0)].arg();
+    assert!(phase < -0.75, "phase {phase}");
+    let g0 = fit.a0[(0, 0)];
+    assert!(g0 > 0.0 && fit.eval(c64::new(0.0, 0.0))[(0, 0)].re == g0);
+
+    // A heavy, stiff wing (heave frequency 50 Hz, mass 1e6 kg): the aerodynamic force is the
+    // rigid wing's gust lift.
+    let (mass, omega) = (1e6, 2.0 * PI * 50.0);
+    let structure = GeneralizedModel::new(
+        vec!["heave".into()],
+        Mat::from_fn(1, 1, |_, _| mass),
+        Mat::from_fn(1, 1, |_, _| 2.0 * 0.02 * omega * mass),
+        Mat::from_fn(1, 1, |_, _| omega * omega * mass),
+    )
+    .unwrap();
+    let zero = |r: usize, c: usize| Mat::<f64>::zeros(r, c);
+    let aero = RationalGaf { a0: zero(1, 1), a1: zero(1, 1), a2: zero(1, 1), lags: vec![] };
+    let gust = RationalGust { g0: fit.a0.clone(), lags: fit.lags.clone() };
+    let mut outputs = GustOutputs::coordinates(1, &[], &lags);
+    outputs.displacement = zero(1, 1);
+    outputs.aerodynamic_gust = gust.clone();
+    let (v, rho) = (50.0, 1.225);
+    let sys = GustSystem::lagged(&structure, &aero, &gust, &outputs, la, v, rho).unwrap();
+    let g = OneMinusCosine { gradient: 5.0, amplitude: 1.0 };
+    let dt = 1e-4;
+    let r = sys.one_minus_cosine(&g, v, dt, g.duration(v) + 0.5).unwrap();
+    let q_inf = 0.5 * rho * v * v;
+    let quasi_steady = q_inf * g0 / v; // lift per m/s of gust, steady
+    // Reference: L(s)/L_qs = ∫₀^s ψ(s − σ) dw/dσ dσ (w in units of the peak), midpoint rule.
+    let psi = |s: f64| 1.0 - 0.5 * (-0.13 * s).exp() - 0.5 * (-s).exp();
+    let h_semichords = g.gradient / la;
+    let dwds = |s: f64| {
+        if (0.0..=2.0 * h_semichords).contains(&s) {
+            0.5 * PI / h_semichords * (PI * s / h_semichords).sin()
+        } else {
+            0.0
+        }
+    };
+    let kussner = |s: f64| {
+        let m = 4000;
+        let ds = s / m as f64;
+        (0..m).map(|i| (i as f64 + 0.5) * ds).map(|x| psi(s - x) * dwds(x) * ds).sum::<f64>()
+    };
+    let mut worst: f64 = 0.0;
+    let mut worst_qs: f64 = 0.0;
+    let peak_ref = (0..200).map(|i| kussner(0.2 * i as f64)).fold(0.0, f64::max);
+    for (t, y) in r.time.iter().zip(&r.outputs[0]).step_by(50) {
+        let s = v * t / la;
+        let reference = kussner(s);
+        worst = worst.max((y / quasi_steady - reference).abs());
+        worst_qs = worst_qs.max((g.velocity(v * t) - reference).abs());
+    }
+    eprintln!("Küssner: peak {peak_ref:.4}, max deviation lagged {worst:.4}, quasi-steady {worst_qs:.4}, fit {err:.4}");
+    // Measured: 0.053 of a 0.763 peak (7 %; finite span, the 2 % fit and Küssner's own
+    // approximation), against 0.36 (47 %) for the quasi-steady column.
+    assert!(worst < 0.08 * peak_ref, "lagged column vs Küssner: {worst} of {peak_ref}");
+    assert!(worst_qs > 5.0 * worst, "the quasi-steady column is no better: {worst_qs}");
+}

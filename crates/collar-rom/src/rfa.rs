@@ -131,17 +131,81 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
     let ks = &table.reduced_frequencies;
     let k_max = ks.iter().copied().fold(0.0, f64::max);
     let lags = if options.lags.is_empty() { default_lags(k_max.max(1e-3), 4) } else { options.lags.clone() };
+    let fit = roger_matrices(ks, &table.matrices, &lags, options.exact_at_zero, true)?;
+    let gaf = RationalGaf { a0: fit.a0, a1: fit.a1, a2: fit.a2, lags: fit.lags };
+    let report = fit_report(table, lags, |p| gaf.eval(p))?;
+    Ok((gaf, report))
+}
+
+/// Roger's form of a rectangular matrix function (rows × columns), e.g. the gust column of a GAF
+/// table or the aerodynamic loads at monitoring stations per mode:
+/// `A0 + A1 p + A2 p² + Σ_j A_j p / (p + β_j)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RogerMatrix {
+    /// A0.
+    pub a0: Mat<f64>,
+    /// A1 (zero for a lag-only fit).
+    pub a1: Mat<f64>,
+    /// A2 (zero for a lag-only fit).
+    pub a2: Mat<f64>,
+    /// (β_j, A_j).
+    pub lags: Vec<(f64, Mat<f64>)>,
+}
+
+impl RogerMatrix {
+    /// The fitted function at p.
+    pub fn eval(&self, p: faer::c64) -> collar_core::linalg::CMat {
+        Mat::from_fn(self.a0.nrows(), self.a0.ncols(), |i, j| {
+            let mut h = faer::c64::new(self.a0[(i, j)], 0.0) + p * self.a1[(i, j)] + p * p * self.a2[(i, j)];
+            for (b, a) in &self.lags {
+                h += p / (p + *b) * a[(i, j)];
+            }
+            h
+        })
+    }
+
+    /// Per entry: max over `ks` of |fit − table| / max over `ks` of |table| (0 for a zero entry).
+    pub fn entry_error(&self, ks: &[f64], matrices: &[collar_core::linalg::CMat]) -> Mat<f64> {
+        let fits: Vec<_> = ks.iter().map(|&k| self.eval(faer::c64::new(0.0, k))).collect();
+        Mat::from_fn(self.a0.nrows(), self.a0.ncols(), |i, j| {
+            let e = fits.iter().zip(matrices).map(|(f, h)| (f[(i, j)] - h[(i, j)]).norm()).fold(0.0, f64::max);
+            let s = matrices.iter().map(|h| h[(i, j)].norm()).fold(0.0, f64::max);
+            if s > 0.0 { e / s } else { 0.0 }
+        })
+    }
+}
+
+/// Fit Roger's form with the lag roots `lags` to tabulated rectangular matrices `matrices[t]` at
+/// reduced frequencies `ks[t]`, entry by entry (one QR of the shared design matrix). With
+/// `exact_at_zero` A0 = Re H(0) (k = 0 must be tabulated). `quadratic = false` leaves out A1 and
+/// A2: a lag-only fit `A0 + Σ A_j p/(p + β_j)`, the form of Küssner's indicial gust function
+/// (ψ(s) = 1 − Σ c_j e^{−β_j s}), which needs no derivative of the input.
+pub fn roger_matrices(
+    ks: &[f64],
+    matrices: &[collar_core::linalg::CMat],
+    lags: &[f64],
+    exact_at_zero: bool,
+    quadratic: bool,
+) -> Result<RogerMatrix, RfaError> {
     if let Some(b) = lags.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
         return Err(RfaError::Invalid(format!("lag root β = {b} must be a finite number > 0")));
+    }
+    if matrices.len() != ks.len() || matrices.is_empty() {
+        return Err(RfaError::Invalid(format!("{} matrices for {} reduced frequencies", matrices.len(), ks.len())));
+    }
+    let (nr, nc) = (matrices[0].nrows(), matrices[0].ncols());
+    if matrices.iter().any(|m| m.shape() != (nr, nc)) {
+        return Err(RfaError::Invalid("the tabulated matrices differ in shape".into()));
     }
     let nl = lags.len();
     let unknowns = 3 + nl;
     let zero = ks.iter().position(|&k| k == 0.0);
-    if options.exact_at_zero && zero.is_none() {
+    if exact_at_zero && zero.is_none() {
         return Err(RfaError::Invalid("an exact fit at k = 0 needs k = 0 in the table".into()));
     }
-    let fixed_a0 = options.exact_at_zero;
-    let cols: Vec<usize> = if fixed_a0 { (1..unknowns).collect() } else { (0..unknowns).collect() };
+    let fixed_a0 = exact_at_zero;
+    let cols: Vec<usize> =
+        (0..unknowns).filter(|&c| !(fixed_a0 && c == 0) && (quadratic || !(c == 1 || c == 2))).collect();
     let rows = 2 * ks.len();
     if rows < cols.len() {
         return Err(RfaError::Invalid(format!(
@@ -178,31 +242,37 @@ pub fn roger(table: &GafTable, options: &RogerOptions) -> Result<(RationalGaf, F
         }
     };
     let design = Mat::from_fn(rows, cols.len(), |r, c| basis(r, cols[c]));
-    let n = table.coordinates.len();
     let value = |r: usize, i: usize, j: usize| {
-        let h = table.matrices[r / 2][(i, j)];
+        let h = matrices[r / 2][(i, j)];
         if r.is_multiple_of(2) { h.re } else { h.im }
     };
-    let a0 = Mat::from_fn(n, n, |i, j| match zero {
-        Some(z) if fixed_a0 => table.matrices[z][(i, j)].re,
+    let a0 = Mat::from_fn(nr, nc, |i, j| match zero {
+        Some(z) if fixed_a0 => matrices[z][(i, j)].re,
         _ => 0.0,
     });
-    let rhs = Mat::from_fn(rows, n * n, |r, e| {
-        let (i, j) = (e / n, e % n);
+    let rhs = Mat::from_fn(rows, nr * nc, |r, e| {
+        let (i, j) = (e / nc, e % nc);
         value(r, i, j) - if fixed_a0 { a0[(i, j)] * basis(r, 0) } else { 0.0 }
     });
     let x = design.qr().solve_lstsq(&rhs);
     let coeff = |e: usize, c: usize| -> f64 {
         match cols.iter().position(|&cc| cc == c) {
             Some(p) => x[(p, e)],
-            None => a0[(e / n, e % n)],
+            None if c == 0 => a0[(e / nc, e % nc)],
+            None => 0.0,
         }
     };
-    let mat = |c: usize| Mat::from_fn(n, n, |i, j| coeff(i * n + j, c));
-    let gaf =
-        RationalGaf { a0: mat(0), a1: mat(1), a2: mat(2), lags: (0..nl).map(|l| (lags[l], mat(3 + l))).collect() };
-    let report = fit_report(table, lags, |p| gaf.eval(p))?;
-    Ok((gaf, report))
+    let mat = |c: usize| Mat::from_fn(nr, nc, |i, j| coeff(i * nc + j, c));
+    let fit =
+        RogerMatrix { a0: mat(0), a1: mat(1), a2: mat(2), lags: (0..nl).map(|l| (lags[l], mat(3 + l))).collect() };
+    if [&fit.a0, &fit.a1, &fit.a2]
+        .into_iter()
+        .chain(fit.lags.iter().map(|l| &l.1))
+        .any(|m| (0..nr).any(|i| (0..nc).any(|j| !m[(i, j)].is_finite())))
+    {
+        return Err(RfaError::Invalid("the fit is not finite (lag roots too close together?)".into()));
+    }
+    Ok(fit)
 }
 
 /// The fit report of an approximation `eval(p)` against the table (per entry and overall).
