@@ -57,6 +57,16 @@ pub fn cs25_reference_velocity(altitude: f64) -> Result<f64, GustError> {
     })
 }
 
+/// CS-25.341(b)(3) limit turbulence intensity U_σ in m/s TAS at altitude `altitude` (m):
+/// 27.43 m/s at sea level, linearly to 24.08 m/s at 7315 m (24 000 ft), constant above (to
+/// 18 288 m).
+pub fn cs25_turbulence_intensity(altitude: f64) -> Result<f64, GustError> {
+    if !(altitude.is_finite() && (0.0..=18_288.0).contains(&altitude)) {
+        return Err(GustError::Invalid(format!("altitude {altitude} m outside 0 … 18 288 m")));
+    }
+    Ok(if altitude <= 7315.0 { 27.43 + (24.08 - 27.43) * altitude / 7315.0 } else { 24.08 })
+}
+
 /// CS-25.341(a)(6) flight-profile alleviation factor at sea level: `F_g = ½ (F_gz + F_gm)`,
 /// `F_gz = 1 − Z_mo / 76 200 m`, `F_gm = √(R₂ tan(π R₁ / 4))`, R₁ = MLW/MTOW, R₂ = MZFW/MTOW.
 /// It increases linearly with altitude to 1 at Z_mo ([`alleviation_at`]).

@@ -7,5 +7,6 @@ pub mod case;
 pub mod mesh_cmd;
 pub mod output;
 pub mod run;
+pub mod run_gust;
 pub mod run_static;
 pub mod run_trim;

@@ -182,6 +182,18 @@ fn main() -> ExitCode {
                 );
                 ExitCode::SUCCESS
             }
+            Ok(case::Loaded::Gust(c)) => {
+                println!(
+                    "{}: ok (gust: {} modes, {} boxes, {} gradients, {} monitors{})",
+                    case.display(),
+                    c.modes.names.len(),
+                    c.lattice.len(),
+                    c.gradients.len(),
+                    c.monitors.len(),
+                    if c.turbulence.is_some() { ", turbulence" } else { "" }
+                );
+                ExitCode::SUCCESS
+            }
             Ok(case::Loaded::Static(c)) => {
                 println!(
                     "{}: ok ({} modes, {} boxes, static aeroelastic at {} dynamic pressure(s))",
@@ -242,6 +254,7 @@ fn main() -> ExitCode {
                 }
                 case::Loaded::Static(s) => return run_static_case(&s, &out),
                 case::Loaded::Trim(t) => return run_trim_case(&t, &out),
+                case::Loaded::Gust(g) => return run_gust_case(&g, &out),
             };
             let results = match run::run_flutter(&c) {
                 Ok(r) => r,
@@ -531,6 +544,34 @@ SOL {sol}
         return ExitCode::from(3);
     }
     println!("results: {}/ (collar.f06, summary.json)", out.display());
+    ExitCode::SUCCESS
+}
+
+fn run_gust_case(c: &case::GustCase, out: &Path) -> ExitCode {
+    let r = match collar_cli::run_gust::run_gust(c) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: the gust analysis failed: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Err(e) = collar_cli::run_gust::write_gust(c, &r, out) {
+        eprintln!("error: cannot write results to {}: {e}", out.display());
+        return ExitCode::from(3);
+    }
+    let title = if c.title.is_empty() { c.path.display().to_string() } else { c.title.clone() };
+    println!("{title}");
+    println!(
+        "  Roger fit: {} lags, Q_hh {:.2e}, gust column {:.2e} (largest relative entry error)",
+        r.model.lags.len(),
+        r.model.motion_fit_error,
+        r.model.gust_fit_error
+    );
+    for (o, name) in r.model.names.iter().enumerate() {
+        let w = collar_cli::run_gust::worst_index(&r.peaks, o);
+        println!("  {name:>32}: peak {:.4e} at H = {:.1} m", r.peaks[w][o], c.gradients[w]);
+    }
+    println!("  results in {}", out.display());
     ExitCode::SUCCESS
 }
 

@@ -88,21 +88,7 @@ pub fn loads(case: &TrimCase, s: &TrimSolution) -> Result<Loads, String> {
                 + (0..nx).map(|j| case.pressures[(b, ne + j)] * s.variables[j]).sum::<f64>()
         })
         .collect();
-    let q = case.aero.dynamic_pressure;
-    let mut aero = Mat::<f64>::zeros(n, 1);
-    for part in &case.transfer {
-        let forces: Vec<[f64; 3]> = part
-            .boxes
-            .iter()
-            .map(|&b| (case.lattice.boxes[b].normal * (q * delta_cp[b] * case.lattice.boxes[b].area)).to_array())
-            .collect();
-        let gl = part.grid_loads(&forces).map_err(|e| e.to_string())?;
-        for (k, l) in gl.iter().enumerate() {
-            for c in 0..6 {
-                aero[(6 * part.grids[k] + c, 0)] += l[c];
-            }
-        }
-    }
+    let aero = aero_grid_loads(&case.lattice, &case.transfer, &delta_cp, case.aero.dynamic_pressure, n)?;
     // The balanced load on the structure held at the grid nearest the reference point, in the
     // rigid modes' directions (a statically determinate support), solved with the full stiffness:
     // internal loads exact for the trimmed loads whatever the number of modes.
@@ -141,26 +127,56 @@ pub fn loads(case: &TrimCase, s: &TrimSolution) -> Result<Loads, String> {
     })
 }
 
-/// Integrated loads at a monitor: (aerodynamic, inertial) force and moment about its point.
-fn monitor_loads(case: &TrimCase, l: &Loads, m: &crate::case::Monitor) -> ([f64; 6], [f64; 6]) {
+/// Grid loads (6 per grid, basic axes; `dofs` = 6 × grids) of the box forces `q Δc_p A n`
+/// carried to the grids by the splines (F_s = Iᵀ F_a).
+pub fn aero_grid_loads(
+    lattice: &collar_aero::Lattice,
+    transfer: &[crate::case::TransferPart],
+    delta_cp: &[f64],
+    q: f64,
+    dofs: usize,
+) -> Result<Mat<f64>, String> {
+    let mut aero = Mat::<f64>::zeros(dofs, 1);
+    for part in transfer {
+        let forces: Vec<[f64; 3]> = part
+            .boxes
+            .iter()
+            .map(|&b| (lattice.boxes[b].normal * (q * delta_cp[b] * lattice.boxes[b].area)).to_array())
+            .collect();
+        let gl = part.grid_loads(&forces).map_err(|e| e.to_string())?;
+        for (k, l) in gl.iter().enumerate() {
+            for c in 0..6 {
+                aero[(6 * part.grids[k] + c, 0)] += l[c];
+            }
+        }
+    }
+    Ok(aero)
+}
+
+/// The force and moment (about its point) at a monitor of grid loads `src` (6 per grid, basic
+/// axes): the loads on the grids on the positive side of its plane (and among its grids).
+pub fn monitor_sum(model: &collar_structure::fe::FeModel, m: &crate::case::Monitor, src: &Mat<f64>) -> [f64; 6] {
     let p0 = DVec3::from(m.point);
     let n = DVec3::from(m.normal);
-    let mut out = ([0.0; 6], [0.0; 6]);
-    for (g, grid) in case.model.grids.iter().enumerate() {
+    let mut acc = [0.0; 6];
+    for (g, grid) in model.grids.iter().enumerate() {
         let r = DVec3::from(grid.position) - p0;
         if r.dot(n) <= 1e-12 * r.length().max(1.0) || m.grids.as_ref().is_some_and(|gs| !gs.contains(&g)) {
             continue;
         }
-        for (acc, src) in [(&mut out.0, &l.aero), (&mut out.1, &l.inertial)] {
-            let f = DVec3::new(src[(6 * g, 0)], src[(6 * g + 1, 0)], src[(6 * g + 2, 0)]);
-            let mo = DVec3::new(src[(6 * g + 3, 0)], src[(6 * g + 4, 0)], src[(6 * g + 5, 0)]) + r.cross(f);
-            for c in 0..3 {
-                acc[c] += f[c];
-                acc[3 + c] += mo[c];
-            }
+        let f = DVec3::new(src[(6 * g, 0)], src[(6 * g + 1, 0)], src[(6 * g + 2, 0)]);
+        let mo = DVec3::new(src[(6 * g + 3, 0)], src[(6 * g + 4, 0)], src[(6 * g + 5, 0)]) + r.cross(f);
+        for c in 0..3 {
+            acc[c] += f[c];
+            acc[3 + c] += mo[c];
         }
     }
-    out
+    acc
+}
+
+/// Integrated loads at a monitor: (aerodynamic, inertial) force and moment about its point.
+fn monitor_loads(case: &TrimCase, l: &Loads, m: &crate::case::Monitor) -> ([f64; 6], [f64; 6]) {
+    (monitor_sum(&case.model, m, &l.aero), monitor_sum(&case.model, m, &l.inertial))
 }
 
 fn coefficient_scale(case: &TrimCase, axis: usize) -> f64 {

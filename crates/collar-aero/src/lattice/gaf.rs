@@ -315,3 +315,40 @@ pub fn gust_column(
         .map(|i| -(0..n).map(|b| cp[(b, 0)] * (modes.load[(b, i)] * lattice.boxes[b].area)).sum::<c64>())
         .collect())
 }
+
+/// Lifting pressures Δc_p = −D⁻¹ w/V at reduced frequency k of every mode and, in the last
+/// column, of a unit vertical gust (`w_g/V = 1` at `x0`, as [`gust_column`]): boxes × (modes + 1).
+/// The generalized forces are `Φ_lᵀ S Δc_p` ([`generalized_forces`], [`gust_column`]).
+pub fn pressures_with_gust(
+    lattice: &Lattice,
+    modes: &BoxModes,
+    mach: f64,
+    k: f64,
+    x0: f64,
+    options: GafOptions,
+) -> Result<Mat<c64>, LatticeError> {
+    let n = lattice.len();
+    let m = modes.names.len();
+    if modes.load.nrows() != n || modes.collocation.nrows() != n || modes.slope.nrows() != n {
+        return Err(LatticeError::Surface {
+            surface: "modes".into(),
+            message: format!("the mode shapes have {} rows but the lattice has {n} boxes", modes.load.nrows()),
+        });
+    }
+    let d = aic_symmetric(lattice, mach, k, options.reference_length, options.approximation, options.symmetry)?;
+    let wm = modes.normalwash(k, options.reference_length);
+    let w = Mat::from_fn(n, m + 1, |b, j| {
+        if j < m {
+            wm[(b, j)]
+        } else {
+            let bx = &lattice.boxes[b];
+            c64::new(0.0, -k * (bx.collocation.x - x0) / options.reference_length).exp() * bx.normal.z
+        }
+    });
+    let cp = AicLu::new(d)?.solve(w.as_ref());
+    let out = Mat::from_fn(n, m + 1, |b, j| -cp[(b, j)]);
+    if (0..m + 1).any(|j| out.col(j).iter().any(|v| !(v.re.is_finite() && v.im.is_finite()))) {
+        return Err(LatticeError::Singular(format!("non-finite pressures at k = {k}")));
+    }
+    Ok(out)
+}

@@ -37,6 +37,8 @@ pub fn reference() -> String {
         part::<RawSweep>("[analysis.sweep]"),
         part::<RawSolver>("[analysis.solver]"),
         part::<RawModes>("[analysis] kind = \"modes\""),
+        part::<RawGust>("[analysis] kind = \"gust\""),
+        part::<RawTurbulence>("[analysis.turbulence]"),
     ];
     let mut out = String::new();
     out.push_str(

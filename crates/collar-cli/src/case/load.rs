@@ -24,8 +24,9 @@ const SECTIONS: [&str; 3] = ["structure", "aero", "analysis"];
 const STRUCTURE_KINDS: [&str; 4] = ["matrices", "typical-section", "finite-element", "modal"];
 const AERO_KINDS: [&str; 6] =
     ["quasi-steady-derivatives", "quasi-steady-matrices", "rational", "theodorsen", "tabulated", "doublet-lattice"];
-const ANALYSIS_KINDS: [&str; 4] = ["flutter", "modes", "static-aeroelastic", "trim"];
+const ANALYSIS_KINDS: [&str; 5] = ["flutter", "modes", "static-aeroelastic", "trim", "gust"];
 
+mod gust;
 mod splines;
 mod static_aeroelastic;
 mod trim;
@@ -178,6 +179,9 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
     }
     if analysis_kind == Some("trim") {
         return trim::build_trim(d, base, path, raw_top?, sections);
+    }
+    if analysis_kind == Some("gust") {
+        return gust::build_gust(d, base, path, raw_top?, sections);
     }
     if analysis_kind == Some("static-aeroelastic") {
         return static_aeroelastic::build_static(d, base, path, raw_top?, sections);

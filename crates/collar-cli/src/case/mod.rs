@@ -47,6 +47,54 @@ pub enum Loaded {
     Static(Box<StaticCase>),
     /// A trim of a free-flying aircraft.
     Trim(Box<TrimCase>),
+    /// Discrete gusts and continuous turbulence.
+    Gust(Box<GustCase>),
+}
+
+/// A gust analysis (see `[analysis] kind = "gust"`).
+pub struct GustCase {
+    /// The case file.
+    pub path: PathBuf,
+    /// Its title.
+    pub title: String,
+    /// The finite-element model (grids, mass for the inertial loads).
+    pub model: collar_structure::fe::FeModel,
+    /// The modal model (mode shapes over all grids, basic axes).
+    pub modal: collar_structure::fe::modal::ModalModel,
+    /// The generalized structure.
+    pub structure: GeneralizedModel,
+    /// The lattice.
+    pub lattice: collar_aero::Lattice,
+    /// Modes on the boxes.
+    pub modes: collar_aero::lattice::gaf::BoxModes,
+    /// GAF options (reference length, kernel, symmetry).
+    pub options: collar_aero::lattice::gaf::GafOptions,
+    /// Splines, for the grid loads.
+    pub transfer: Vec<TransferPart>,
+    /// Mach number.
+    pub mach: f64,
+    /// Tabulated reduced frequencies (include 0).
+    pub reduced_frequencies: Vec<f64>,
+    /// Number of lag roots.
+    pub lag_count: usize,
+    /// True air speed, m/s.
+    pub speed: f64,
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Gradient distances, m.
+    pub gradients: Vec<f64>,
+    /// Design gust velocity (m/s TAS) of each gradient.
+    pub amplitudes: Vec<f64>,
+    /// Time step, s.
+    pub time_step: f64,
+    /// Time after each gust, s.
+    pub time_after: f64,
+    /// Output grids (indices into the model's grids).
+    pub grids: Vec<usize>,
+    /// Monitoring stations.
+    pub monitors: Vec<Monitor>,
+    /// Turbulence: the spectrum and the frequency grid (rad/s).
+    pub turbulence: Option<(collar_analysis::gust::VonKarman, Vec<f64>)>,
 }
 
 /// One spline's operator, for carrying box forces back to the grids (F_s = Iᵀ F_a).

@@ -765,3 +765,86 @@ pub struct RawModes {
     #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
     pub kind: String,
 }
+
+/// `[analysis] kind = "gust"`: the response of a restrained finite-element structure with
+/// doublet-lattice aerodynamics to CS-25.341(a) "1 − cos" discrete gusts and, optionally,
+/// von Kármán continuous turbulence. The GAF of the modes and the gust column (gust reference at
+/// the most upstream leading edge) are tabulated at `[aero] reduced_frequencies` (include 0) and
+/// fitted by Roger's method with the same lags (the gust column lag-only, both exact at k = 0);
+/// the time responses are exact for piecewise-linear input. Outputs: the modal coordinates, the
+/// vertical displacement and acceleration of `grids`, and the incremental shear (F_z), bending
+/// (M_x) and torsion (M_y) at `[[analysis.monitors]]` from the aerodynamic and inertial grid
+/// loads outboard of each cut. Writes the peak of each output and the gradient that gives it,
+/// the time histories of the worst gust (CSV, SVG), and for turbulence RMS, Ā, N₀ and the PSDs.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawGust {
+    /// Must be "gust".
+    #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
+    pub kind: String,
+    /// True air speed V in m/s.
+    pub speed_m_s: f64,
+    /// Pressure altitude in m (ISA density, and U_ref / U_σ of CS-25.341), default 0.
+    #[serde(default)]
+    pub altitude_m: f64,
+    /// Air density in kg/m³ (default: ISA at `altitude_m`).
+    pub density_kg_m3: Option<f64>,
+    /// Mach number (optional; checked against `[aero] mach`).
+    pub mach: Option<f64>,
+    /// Gust gradient distances H in m (9–107 m): a number, a list, or `{ start, stop, points }`
+    /// (default: 10 values from 9 to 107 m).
+    pub gradients_m: Option<RawSweepValue>,
+    /// Reference gust velocity U_ref in m/s EAS (default: CS-25.341(a)(5) at `altitude_m`).
+    pub reference_gust_velocity_m_s: Option<f64>,
+    /// Flight-profile alleviation factor F_g, 0 < F_g ≤ 1 (default 1).
+    #[serde(default = "one")]
+    pub alleviation_factor: f64,
+    /// Number of Roger lag roots, spread over the tabulated k (default 4).
+    #[serde(default = "four")]
+    pub lag_count: usize,
+    /// Time step in s (default: 1/50 of the shortest of the highest mode's period and the
+    /// shortest gust's duration 2H/V).
+    pub time_step_s: Option<f64>,
+    /// Time simulated after each gust has passed, in s (default 2).
+    #[serde(default = "two")]
+    pub time_after_s: f64,
+    /// Grid ids whose vertical displacement (m) and acceleration (m/s²) are outputs.
+    #[serde(default)]
+    pub grids: Vec<u32>,
+    /// Monitoring stations, as `[[analysis.monitors]]` (the same tables as a trim's).
+    #[serde(default)]
+    pub monitors: Vec<RawMonitor>,
+    /// Continuous turbulence, table `[analysis.turbulence]` (none if absent).
+    pub turbulence: Option<RawTurbulence>,
+}
+
+/// `[analysis.turbulence]`: von Kármán vertical turbulence (CS-25.341(b)).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawTurbulence {
+    /// RMS gust velocity σ_w in m/s TAS (default: the CS-25.341(b) U_σ at `altitude_m` times
+    /// `alleviation_factor`, so that the RMS outputs are the design loads Ā U_σ).
+    pub intensity_m_s: Option<f64>,
+    /// Scale length L in m (default 762).
+    #[serde(default = "scale_length")]
+    pub scale_length_m: f64,
+    /// Highest frequency of the spectral integration, Hz (default 20).
+    #[serde(default = "twenty")]
+    pub max_frequency_hz: f64,
+    /// Number of frequency intervals (default 2000).
+    #[serde(default = "two_thousand")]
+    pub points: usize,
+}
+
+fn two() -> f64 {
+    2.0
+}
+fn scale_length() -> f64 {
+    762.0
+}
+fn twenty() -> f64 {
+    20.0
+}
+fn two_thousand() -> usize {
+    2000
+}

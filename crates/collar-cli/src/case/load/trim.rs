@@ -336,8 +336,37 @@ pub(super) fn build_trim(
         RawTrimSolution::Direct => (true, false),
         RawTrimSolution::Iterative => (false, true),
     };
+    let monitors = validate_monitors(d, &a.monitors, &model)?;
+    Some(Loaded::Trim(Box::new(TrimCase {
+        path: path.to_path_buf(),
+        title: top.title,
+        grid_ids: model.grids.iter().map(|g| g.id).collect(),
+        model,
+        basis,
+        rigid_names: rigid.iter().map(|r| r.0).collect(),
+        rigid_axes: rigid.iter().map(|r| r.1).collect(),
+        problem,
+        aero,
+        lattice,
+        pressures,
+        transfer,
+        mach: raw.mach,
+        solve,
+        options,
+        reference: (reference, s_ref, c_ref, b_ref),
+        monitors,
+        applicable,
+    })))
+}
+
+/// `[[analysis.monitors]]` against the model's grids.
+pub(super) fn validate_monitors(
+    d: &mut Diagnostics<'_>,
+    raw: &[crate::case::schema::RawMonitor],
+    model: &collar_structure::fe::FeModel,
+) -> Option<Vec<Monitor>> {
     let mut monitors = Vec::new();
-    for mo in &a.monitors {
+    for mo in raw {
         let n = DVec3::from(mo.normal);
         if !(n.length() > 0.0 && n.is_finite() && mo.point_m.iter().all(|v| v.is_finite())) {
             d.at("analysis.monitors", format!("monitor `{}`: the normal must be a finite non-zero vector", mo.name));
@@ -361,24 +390,5 @@ pub(super) fn build_trim(
         };
         monitors.push(Monitor { name: mo.name.clone(), point: mo.point_m, normal: n.normalize().to_array(), grids });
     }
-    Some(Loaded::Trim(Box::new(TrimCase {
-        path: path.to_path_buf(),
-        title: top.title,
-        grid_ids: model.grids.iter().map(|g| g.id).collect(),
-        model,
-        basis,
-        rigid_names: rigid.iter().map(|r| r.0).collect(),
-        rigid_axes: rigid.iter().map(|r| r.1).collect(),
-        problem,
-        aero,
-        lattice,
-        pressures,
-        transfer,
-        mach: raw.mach,
-        solve,
-        options,
-        reference: (reference, s_ref, c_ref, b_ref),
-        monitors,
-        applicable,
-    })))
+    Some(monitors)
 }
