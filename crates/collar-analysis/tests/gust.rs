@@ -29,6 +29,10 @@ fn cs25_reference_and_design_gust_velocities() {
     assert!(g.velocity(0.0).abs() < 1e-15 && (g.velocity(9.0) - g.amplitude).abs() < 1e-12);
     assert!(g.velocity(18.0).abs() < 1e-12 && g.velocity(18.1) == 0.0 && g.velocity(-1.0) == 0.0);
     // F_g: R1 = 0.85, R2 = 0.75, Z_mo = 12 500 m → ½(0.835958 + 0.768929) (by hand).
+    // CS-25.341(b)(3): U_σ 27.43 m/s at sea level, 24.08 m/s at 7315 m and above.
+    assert!((collar_analysis::gust::cs25_turbulence_intensity(0.0).unwrap() - 27.43).abs() < 1e-12);
+    assert!((collar_analysis::gust::cs25_turbulence_intensity(3657.5).unwrap() - 25.755).abs() < 1e-12);
+    assert!((collar_analysis::gust::cs25_turbulence_intensity(12_000.0).unwrap() - 24.08).abs() < 1e-12);
     let fg = flight_profile_alleviation(0.85, 0.75, 12_500.0).unwrap();
     assert!((fg - 0.802_444).abs() < 1e-6, "F_g = {fg}");
 }

@@ -376,4 +376,22 @@ mod tests {
         assert!(best.overall_error < 0.01, "{}", best.overall_error);
         assert!(best.overall_error < default.overall_error);
     }
+
+    /// A lag-only fit (Küssner's form, 1 − 0.5 p/(p + 0.13) − 0.5 p/(p + 1) as a transfer of the
+    /// indicial function) of a rectangular 2 × 1 table is exact with the same roots, and has no
+    /// A1, A2 terms.
+    #[test]
+    fn a_lag_only_column_is_fitted_exactly() {
+        let f = |k: f64| {
+            let p = c64::new(0.0, k);
+            c64::new(1.0, 0.0) - 0.5 * p / (p + 0.13) - 0.5 * p / (p + 1.0)
+        };
+        let ks: Vec<f64> = (0..15).map(|i| 0.1 * i as f64).collect();
+        let table: Vec<_> = ks.iter().map(|&k| Mat::from_fn(2, 1, |i, _| f(k) * (1.0 + i as f64))).collect();
+        let fit = roger_matrices(&ks, &table, &[0.13, 1.0], true, false).unwrap();
+        assert!(fit.a1.norm_max() == 0.0 && fit.a2.norm_max() == 0.0);
+        assert!((fit.lags[0].1[(0, 0)] + 0.5).abs() < 1e-10 && (fit.lags[1].1[(1, 0)] + 1.0).abs() < 1e-10);
+        assert!(fit.entry_error(&ks, &table).norm_max() < 1e-10);
+        assert!(roger_matrices(&ks, &table[..3], &[0.13], true, false).is_err(), "one matrix per k");
+    }
 }

@@ -352,3 +352,41 @@ pub fn pressures_with_gust(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Division, Surface};
+
+    /// The pressures of the modes and of the gust project onto the same generalized forces as
+    /// [`generalized_forces`] and [`gust_column`] (to round-off), at k = 0 and k = 0.7.
+    #[test]
+    fn pressures_with_gust_project_to_the_gaf_and_the_gust_column() {
+        let lattice = Lattice::new(vec![Surface {
+            name: "w".into(),
+            root_leading_edge: [0.0, 0.0, 0.0],
+            root_chord: 1.0,
+            tip_leading_edge: [0.3, 3.0, 0.0],
+            tip_chord: 0.6,
+            chordwise: Division::Uniform(4),
+            spanwise: Division::Uniform(6),
+        }])
+        .unwrap();
+        let modes = BoxModes::heave_pitch(&lattice, [0.25, 0.0, 0.0]);
+        let options = GafOptions::new(0.5);
+        let ks = [0.0, 0.7];
+        let table = generalized_forces(&lattice, &modes, 0.3, &ks, options).unwrap();
+        for (t, &k) in ks.iter().enumerate() {
+            let p = pressures_with_gust(&lattice, &modes, 0.3, k, -0.1, options).unwrap();
+            let g = gust_column(&lattice, &modes, 0.3, k, -0.1, options).unwrap();
+            for (i, gi) in g.iter().enumerate() {
+                for j in 0..3 {
+                    let h: c64 =
+                        (0..lattice.len()).map(|b| p[(b, j)] * (modes.load[(b, i)] * lattice.boxes[b].area)).sum();
+                    let want = if j < 2 { table.matrices[t][(i, j)] } else { *gi };
+                    assert!((h - want).norm() <= 1e-10 * want.norm().max(1.0), "k = {k}, ({i}, {j}): {h} vs {want}");
+                }
+            }
+        }
+    }
+}
