@@ -1,0 +1,84 @@
+//! Error type of the flow solver.
+
+use glam::DVec3;
+use thiserror::Error;
+
+/// Everything that can go wrong setting up or running the solver.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CfdError {
+    /// An unphysical or non-finite input (free stream, gas, solver parameter).
+    #[error("invalid input `{name}` = {value}: {reason}")]
+    Input {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What was expected.
+        reason: &'static str,
+    },
+    /// A mesh patch with no boundary condition assigned.
+    #[error("patch `{patch}` has no boundary condition assigned (assigned: {assigned:?})")]
+    MissingBoundaryCondition {
+        /// The patch name.
+        patch: String,
+        /// The patch names that do have one.
+        assigned: Vec<String>,
+    },
+    /// A boundary condition assigned to a patch the mesh does not have.
+    #[error("boundary condition given for patch `{patch}`, which the mesh does not have (patches: {patches:?})")]
+    UnknownPatch {
+        /// The name given.
+        patch: String,
+        /// The mesh's patch names.
+        patches: Vec<String>,
+    },
+    /// A cell with non-positive (or non-finite) volume.
+    #[error("cell {cell} at {centroid} has volume {volume} m³ (inverted or degenerate)")]
+    InvertedCell {
+        /// Cell index.
+        cell: usize,
+        /// Its volume.
+        volume: f64,
+        /// Its centroid (m).
+        centroid: DVec3,
+    },
+    /// A state array of the wrong length.
+    #[error("{what}: expected {expected} entries, got {got}")]
+    Length {
+        /// Which array.
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// Negative density or pressure, or NaN, during the iterations.
+    #[error(
+        "non-physical state at iteration {iteration} in cell {cell} (centroid {centroid}): ρ = {density}, p = {pressure}"
+    )]
+    NonPhysical {
+        /// Iteration (0-based) in which it appeared.
+        iteration: usize,
+        /// Cell index.
+        cell: usize,
+        /// Cell centroid (m).
+        centroid: DVec3,
+        /// Non-dimensional density there.
+        density: f64,
+        /// Non-dimensional pressure there.
+        pressure: f64,
+    },
+    /// The residual did not drop to the tolerance within the iteration limit.
+    #[error("not converged after {iterations} iterations: residual drop {drop:.3e} (tolerance {tolerance:.1e})")]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Final L2 density residual over the first.
+        drop: f64,
+        /// The requested drop.
+        tolerance: f64,
+        /// L2 density residual per iteration.
+        history: Vec<f64>,
+    },
+}

@@ -1,0 +1,76 @@
+//! # collar-cfd
+//!
+//! A cell-centred finite-volume solver for the steady compressible Euler equations on
+//! collar-mesh's face-based polyhedral meshes, in 3-D and in 2-D (a planar mesh extruded to one
+//! layer, [`collar_mesh::Mesh2d::extrude`], with [`bc::BcKind::Symmetry`] on its `front` and
+//! `back` patches).
+//!
+//! ∂/∂t ∫_V U dV + ∮_∂V F(U)·dS = ∫_V s dV,  U = (ρ, ρu, ρv, ρw, ρE),
+//! F·n = (ρu_n, ρu u_n + p n, ρH u_n), p = (γ − 1)(ρE − ½ρ|u|²).
+//!
+//! ## Non-dimensionalisation and units
+//!
+//! The mesh is in m and is not rescaled (the length scale is L = 1 m). Flow variables are
+//! scaled by the free stream: ρ̂ = ρ/ρ∞, û = u/a∞, p̂ = p/(ρ∞ a∞²) = p/(γ p∞),
+//! T̂ = T/T∞ = ĉ² = γp̂/ρ̂, t̂ = t a∞/L. So the free stream is ρ̂ = 1, |û| = M∞, p̂ = 1/γ.
+//! Dimensional inputs are SI at the edges only: boundary pressures in Pa and temperatures in K
+//! (converted with the free stream's p∞ in Pa and T∞ in K), angles in rad.
+//!
+//! ## Parts
+//!
+//! - [`gas`]: ideal gas with γ, conservative/primitive variables, exact flux, [`gas::FreeStream`];
+//! - [`flux`]: Roe with Harten's entropy fix, AUSM⁺-up, JST central + scalar dissipation;
+//! - [`gradient`]: least-squares and Green–Gauss cell gradients; [`limiter`]: Barth–Jespersen,
+//!   Venkatakrishnan (MUSCL reconstruction of the primitive variables, first order optional);
+//! - [`bc`]: characteristic far field, slip wall, symmetry, subsonic inflow (p₀, T₀) and
+//!   outflow (p), assigned to patches by name ([`bc::BcMap`]);
+//! - [`solver`]: [`EulerSolver`]: deterministic rayon-parallel residual assembly (face fluxes
+//!   into a face array, then a per-cell gather in fixed order), local time stepping, Jameson's
+//!   hybrid five-stage and classical RK4 schemes, residual history, non-physical state
+//!   detection, optional CFL reduction;
+//! - [`mms`]: manufactured-solution helpers (exact face-flux integrals by Gauss quadrature).
+//!
+//! ## Data layout
+//!
+//! One contiguous `[f64; 5]` per cell (U, W, residual) and per face (fluxes); gradients
+//! `[DVec3; 5]` per cell. No allocation per face or per iteration stage inside the face loop.
+//!
+//! ## Sources
+//!
+//! - P. L. Roe, Approximate Riemann solvers, parameter vectors, and difference schemes,
+//!   J. Comput. Phys. 43 (1981) 357–372.
+//! - A. Harten, High resolution schemes for hyperbolic conservation laws, J. Comput. Phys. 49
+//!   (1983) 357–393.
+//! - M.-S. Liou, A sequel to AUSM, Part II: AUSM⁺-up for all speeds, J. Comput. Phys. 214 (2006)
+//!   137–170.
+//! - A. Jameson, W. Schmidt, E. Turkel, Numerical solution of the Euler equations by finite
+//!   volume methods using Runge–Kutta time-stepping schemes, AIAA 81-1259 (1981).
+//! - V. Venkatakrishnan, Convergence to steady state solutions of the Euler equations on
+//!   unstructured grids with limiters, J. Comput. Phys. 118 (1995) 120–130.
+//! - T. J. Barth, D. C. Jespersen, The design and application of upwind schemes on
+//!   unstructured meshes, AIAA 89-0366 (1989).
+//! - J. Blazek, Computational Fluid Dynamics: Principles and Applications (Roe flux in compact
+//!   form, characteristic boundary conditions).
+//!
+//! Planned: implicit residual smoothing, agglomeration multigrid, ALE with DGCL face speeds,
+//! VTK/CSV output, restart files, the CLI.
+#![warn(missing_docs)]
+// `!(x > 0.0)` is used on purpose: it rejects NaN along with the non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod bc;
+pub mod error;
+pub mod flux;
+pub mod gas;
+pub mod gradient;
+pub mod limiter;
+pub mod mms;
+pub mod solver;
+
+pub use bc::{BcKind, BcMap};
+pub use error::CfdError;
+pub use flux::FluxScheme;
+pub use gas::{Cons, FreeStream, Gas, Prim};
+pub use gradient::GradientMethod;
+pub use limiter::Limiter;
+pub use solver::{Convergence, Discretization, EulerSolver, Order, RkScheme, TimeStepping};

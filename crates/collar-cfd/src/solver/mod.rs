@@ -1,0 +1,258 @@
+//! The steady Euler solver: setup and state.
+//!
+//! [`EulerSolver`] owns the mesh, its geometry, the gradient operator, the boundary conditions
+//! resolved per patch, the state U (one `[f64; 5]` per cell, contiguous) and a workspace of
+//! face and cell arrays allocated once ([`residual`] explains the assembly, [`time`] the
+//! iterations).
+
+pub mod residual;
+pub mod time;
+
+use crate::bc::{Bc, BcMap};
+use crate::error::CfdError;
+use crate::flux::FluxScheme;
+use crate::gas::{Cons, FreeStream, Gas, Prim};
+use crate::gradient::{GradientMethod, GradientOperator};
+use crate::limiter::Limiter;
+use collar_mesh::Mesh;
+use collar_mesh::geometry::{CellGeometry, FaceGeometry, cell_geometry, face_geometry};
+use glam::DVec3;
+
+pub use residual::ResidualParts;
+pub use time::{Convergence, RkScheme, TimeStepping};
+
+/// Spatial order of the convective fluxes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Order {
+    /// Cell values on both sides of every face.
+    First,
+    /// MUSCL: primitive variables reconstructed linearly to the face centre, limited.
+    #[default]
+    Second,
+}
+
+/// The spatial discretization.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Discretization {
+    /// Convective flux.
+    pub flux: FluxScheme,
+    /// First or second order (ignored by JST, which is central and uses cell values).
+    pub order: Order,
+    /// Gradient method of the reconstruction.
+    pub gradient: GradientMethod,
+    /// Limiter of the reconstruction.
+    pub limiter: Limiter,
+}
+
+impl Default for Discretization {
+    /// Roe, second order, least-squares gradients, Venkatakrishnan limiter with K = 5.
+    fn default() -> Self {
+        Discretization {
+            flux: FluxScheme::Roe(Default::default()),
+            order: Order::Second,
+            gradient: GradientMethod::LeastSquares,
+            limiter: Limiter::Venkatakrishnan { k: 5.0 },
+        }
+    }
+}
+
+impl Discretization {
+    /// A discretization with the given parts.
+    pub fn new(flux: FluxScheme, order: Order, gradient: GradientMethod, limiter: Limiter) -> Self {
+        Discretization { flux, order, gradient, limiter }
+    }
+}
+
+/// Everything that does not change during the iterations.
+#[derive(Debug, Clone)]
+pub(crate) struct Setup {
+    pub mesh: Mesh,
+    pub gas: Gas,
+    pub free_stream: FreeStream,
+    pub disc: Discretization,
+    /// Boundary condition per patch.
+    pub bc: Vec<Bc>,
+    /// Patch of every boundary face.
+    pub face_patch: Vec<usize>,
+    /// Exterior state of every boundary face (far field).
+    pub exterior: Vec<Prim>,
+    pub faces: FaceGeometry,
+    pub cells: CellGeometry,
+    pub grad: GradientOperator,
+    /// Venkatakrishnan's ε² = (K h)³ per cell.
+    pub eps2: Vec<f64>,
+    /// Integrated source per cell (Σ over the cell), subtracted from the residual.
+    pub source: Option<Vec<Cons>>,
+}
+
+/// Scratch arrays of the residual, allocated once.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Workspace {
+    pub prim: Vec<Prim>,
+    pub bprim: Vec<Prim>,
+    pub grad: Vec<[DVec3; 5]>,
+    pub phi: Vec<[f64; 5]>,
+    pub lap: Vec<Cons>,
+    pub sensor: Vec<f64>,
+    pub face_q: Vec<Cons>,
+    pub face_d: Vec<Cons>,
+}
+
+/// A steady Euler solver on a polyhedral mesh.
+#[derive(Debug, Clone)]
+pub struct EulerSolver {
+    pub(crate) setup: Setup,
+    pub(crate) ws: Workspace,
+    pub(crate) u: Vec<Cons>,
+}
+
+impl EulerSolver {
+    /// Sets up the solver: validates the free stream (before anything else), resolves the
+    /// boundary conditions (every patch with faces needs one), checks that every cell has a
+    /// positive finite volume, builds the gradient operator and initialises U to the free stream.
+    pub fn new(mesh: Mesh, free_stream: FreeStream, bcs: &BcMap, disc: Discretization) -> Result<Self, CfdError> {
+        free_stream.validate()?;
+        let gas = free_stream.gas;
+        if let Limiter::Venkatakrishnan { k } = disc.limiter
+            && !(k.is_finite() && k > 0.0)
+        {
+            return Err(CfdError::Input { name: "venkatakrishnan_k", value: k, reason: "must be finite and > 0" });
+        }
+        if let FluxScheme::Roe(r) = disc.flux
+            && !(r.entropy_fix.is_finite() && r.entropy_fix >= 0.0)
+        {
+            return Err(CfdError::Input {
+                name: "entropy_fix",
+                value: r.entropy_fix,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        let bc = bcs.resolve(&mesh, &free_stream)?;
+        let cells = cell_geometry(&mesh);
+        if let Some(c) = (0..mesh.n_cells()).find(|&c| !(cells.volumes[c].is_finite() && cells.volumes[c] > 0.0)) {
+            return Err(CfdError::InvertedCell { cell: c, volume: cells.volumes[c], centroid: cells.centroids[c] });
+        }
+        let faces = face_geometry(&mesh);
+        let ni = mesh.n_internal_faces();
+        let mut face_patch = vec![0; mesh.n_faces() - ni];
+        for (p, patch) in mesh.patches().iter().enumerate() {
+            for f in patch.faces() {
+                face_patch[f - ni] = p;
+            }
+        }
+        let grad = GradientOperator::new(&mesh, &faces, &cells, disc.gradient);
+        let k = match disc.limiter {
+            Limiter::Venkatakrishnan { k } => k,
+            _ => 0.0,
+        };
+        let eps2 = cells.volumes.iter().map(|v| (k * v.cbrt()).powi(3)).collect();
+        let winf = free_stream.prim();
+        let n = mesh.n_cells();
+        let nb = mesh.n_faces() - ni;
+        let nf = mesh.n_faces();
+        let ws = Workspace {
+            prim: vec![winf; n],
+            bprim: vec![winf; nb],
+            grad: vec![[DVec3::ZERO; 5]; n],
+            phi: vec![[1.0; 5]; n],
+            lap: vec![[0.0; 5]; n],
+            sensor: vec![0.0; n],
+            face_q: vec![[0.0; 5]; nf],
+            face_d: vec![[0.0; 5]; nf],
+        };
+        let u = vec![gas.cons(&winf); n];
+        let setup = Setup {
+            mesh,
+            gas,
+            free_stream,
+            disc,
+            bc,
+            face_patch,
+            exterior: vec![winf; nb],
+            faces,
+            cells,
+            grad,
+            eps2,
+            source: None,
+        };
+        Ok(EulerSolver { setup, ws, u })
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.setup.mesh
+    }
+
+    /// The gas.
+    pub fn gas(&self) -> Gas {
+        self.setup.gas
+    }
+
+    /// The free stream.
+    pub fn free_stream(&self) -> &FreeStream {
+        &self.setup.free_stream
+    }
+
+    /// Cell volumes and centroids.
+    pub fn cell_geometry(&self) -> &CellGeometry {
+        &self.setup.cells
+    }
+
+    /// Face area vectors and centres.
+    pub fn face_geometry(&self) -> &FaceGeometry {
+        &self.setup.faces
+    }
+
+    /// The conservative state per cell (non-dimensional).
+    pub fn state(&self) -> &[Cons] {
+        &self.u
+    }
+
+    /// The primitive state per cell (non-dimensional).
+    pub fn primitives(&self) -> Vec<Prim> {
+        self.u.iter().map(|c| self.setup.gas.prim(c)).collect()
+    }
+
+    /// Replaces the state (conservative, one entry per cell).
+    pub fn set_state(&mut self, u: Vec<Cons>) -> Result<(), CfdError> {
+        check_len("state", self.u.len(), u.len())?;
+        self.u = u;
+        Ok(())
+    }
+
+    /// Sets the state from a primitive field evaluated at the cell centroids.
+    pub fn set_state_fn(&mut self, f: impl Fn(DVec3) -> Prim) {
+        let g = self.setup.gas;
+        self.u = self.setup.cells.centroids.iter().map(|&x| g.cons(&f(x))).collect();
+    }
+
+    /// Sets the integrated source Σ_i (one per cell, same units as the face fluxes) that is
+    /// subtracted from the flux balance: the steady state solves Σ_f F̂_f·S_f = Σ_i.
+    pub fn set_source(&mut self, source: Vec<Cons>) -> Result<(), CfdError> {
+        check_len("source", self.u.len(), source.len())?;
+        self.setup.source = Some(source);
+        Ok(())
+    }
+
+    /// Sets the far-field exterior state of the faces of `patch` from a primitive field
+    /// evaluated at the face centres (default: the free stream).
+    pub fn set_exterior(&mut self, patch: &str, f: impl Fn(DVec3) -> Prim) -> Result<(), CfdError> {
+        let mesh = &self.setup.mesh;
+        let Some(p) = mesh.patch_index(patch) else {
+            return Err(CfdError::UnknownPatch {
+                patch: patch.into(),
+                patches: mesh.patches().iter().map(|p| p.name.clone()).collect(),
+            });
+        };
+        let ni = mesh.n_internal_faces();
+        for face in mesh.patches()[p].faces() {
+            self.setup.exterior[face - ni] = f(self.setup.faces.centres[face]);
+        }
+        Ok(())
+    }
+}
+
+fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), CfdError> {
+    if expected == got { Ok(()) } else { Err(CfdError::Length { what, expected, got }) }
+}

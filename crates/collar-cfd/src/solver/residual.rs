@@ -1,0 +1,233 @@
+//! Residual assembly R(U) = Σ_f ± F̂_f − Σ_i, split as R = Q + D.
+//!
+//! Q is the central part: ½(F(W_i) + F(W_j))·S on internal faces and F(W_b(W_i))·S on
+//! boundary faces (cell values, no reconstruction); D = F̂ − Q is the rest (upwind dissipation,
+//! MUSCL corrections, JST dissipation). The split is what Jameson's hybrid multistage scheme
+//! needs (D frozen at some stages); R itself does not depend on it.
+//!
+//! **Determinism.** Each pass is a parallel map with a fixed output slot: primitives per cell,
+//! boundary states per boundary face, gradients and limiters per cell, then fluxes per face
+//! into the face arrays (no atomics, no scatter), then a gather per cell over its faces in the
+//! mesh's fixed order. The result is bitwise independent of the number of threads.
+//!
+//! **MPI later.** A rank will own a contiguous range of cells followed by halo copies of its
+//! neighbours' cells; the passes stay the same with a halo exchange of W before the gradient
+//! pass and of ∇W, φ (and JST's L and ν) before the face pass. A face between an owned and a
+//! halo cell is computed on both ranks from identical data, so each rank's gather is exact.
+
+use super::{EulerSolver, Setup, Workspace};
+use crate::bc::boundary_state;
+use crate::flux::{FluxScheme, flux_central, jst};
+use crate::gas::{Cons, Prim, is_physical};
+use crate::limiter::{Limiter, limiter_value};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// The two parts of a residual, per cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResidualParts {
+    /// Central part Q minus the source.
+    pub q: Vec<Cons>,
+    /// Dissipative part D.
+    pub d: Vec<Cons>,
+}
+
+impl EulerSolver {
+    /// The full residual R(U) = Q + D of the state `u` (flux balance minus source, per cell).
+    pub fn residual(&mut self, u: &[crate::gas::Cons]) -> Vec<Cons> {
+        let n = self.u.len();
+        let mut q = vec![[0.0; 5]; n];
+        let mut d = vec![[0.0; 5]; n];
+        self.setup.evaluate(&mut self.ws, u, &mut q, Some(&mut d));
+        q.iter().zip(&d).map(|(a, b)| std::array::from_fn(|k| a[k] + b[k])).collect()
+    }
+
+    /// The residual of `u` split into its central and dissipative parts.
+    pub fn residual_parts(&mut self, u: &[Cons]) -> ResidualParts {
+        let n = self.u.len();
+        let mut q = vec![[0.0; 5]; n];
+        let mut d = vec![[0.0; 5]; n];
+        self.setup.evaluate(&mut self.ws, u, &mut q, Some(&mut d));
+        ResidualParts { q, d }
+    }
+}
+
+#[inline]
+fn add(a: &Cons, b: &Cons) -> Cons {
+    std::array::from_fn(|k| a[k] + b[k])
+}
+
+#[inline]
+fn sub(a: &Cons, b: &Cons) -> Cons {
+    std::array::from_fn(|k| a[k] - b[k])
+}
+
+impl Setup {
+    fn second_order(&self) -> bool {
+        self.disc.order == super::Order::Second && !matches!(self.disc.flux, FluxScheme::Jst(_))
+    }
+
+    /// Reconstructed primitive state of cell `c` at point `x`.
+    #[inline]
+    fn reconstruct(&self, ws: &Workspace, c: usize, x: DVec3) -> Prim {
+        let w = &ws.prim[c];
+        if !self.second_order() {
+            return *w;
+        }
+        let d = x - self.cells.centroids[c];
+        let g = &ws.grad[c];
+        let phi = &ws.phi[c];
+        let r: Prim = std::array::from_fn(|k| w[k] + phi[k] * g[k].dot(d));
+        // A reconstruction that would be unphysical falls back to first order for this face.
+        if is_physical(&r) { r } else { *w }
+    }
+
+    /// Evaluates Q (into `rq`, minus the source) and, when `rd` is given, D.
+    pub(crate) fn evaluate(&self, ws: &mut Workspace, u: &[Cons], rq: &mut [Cons], rd: Option<&mut [Cons]>) {
+        let mesh = &self.mesh;
+        let gas = &self.gas;
+        let ni = mesh.n_internal_faces();
+        let (own, nei) = (mesh.owner(), mesh.neighbour());
+        let want_d = rd.is_some();
+        ws.prim.par_iter_mut().zip(u).for_each(|(w, c)| *w = gas.prim(c));
+        {
+            let prim = &ws.prim;
+            ws.bprim.par_iter_mut().enumerate().for_each(|(b, wb)| {
+                let f = b + ni;
+                let n = self.faces.area_vectors[f].normalize();
+                *wb = boundary_state(&self.bc[self.face_patch[b]], gas, &prim[own[f]], n, &self.exterior[b]);
+            });
+        }
+        if want_d && self.second_order() {
+            self.grad.compute(mesh, &ws.prim, &ws.bprim, &mut ws.grad);
+            self.limit(ws);
+        }
+        let jst_params = match self.disc.flux {
+            FluxScheme::Jst(p) if want_d => Some(p),
+            _ => None,
+        };
+        if jst_params.is_some() {
+            let prim = &ws.prim;
+            ws.lap.par_iter_mut().zip(ws.sensor.par_iter_mut()).enumerate().for_each(|(c, (l, s))| {
+                let mut lap = [0.0; 5];
+                let (mut num, mut den) = (0.0, 0.0);
+                for &f in mesh.cell_faces(c) {
+                    if f >= ni {
+                        continue;
+                    }
+                    let k = if own[f] == c { nei[f] } else { own[f] };
+                    for q in 0..5 {
+                        lap[q] += u[k][q] - u[c][q];
+                    }
+                    num += prim[k][4] - prim[c][4];
+                    den += prim[k][4] + prim[c][4];
+                }
+                *l = lap;
+                *s = if den > 0.0 { num.abs() / den } else { 0.0 };
+            });
+        }
+        {
+            let mut face_q = std::mem::take(&mut ws.face_q);
+            let mut face_d = std::mem::take(&mut ws.face_d);
+            let ws_ref: &Workspace = ws;
+            face_q.par_iter_mut().zip(face_d.par_iter_mut()).enumerate().for_each(|(f, (fq, fd))| {
+                let s = self.faces.area_vectors[f];
+                if f < ni {
+                    let (i, j) = (own[f], nei[f]);
+                    let (wi, wj) = (&ws_ref.prim[i], &ws_ref.prim[j]);
+                    *fq = flux_central(gas, wi, wj, s);
+                    if want_d {
+                        *fd = match jst_params {
+                            Some(p) => {
+                                let nu = ws_ref.sensor[i].max(ws_ref.sensor[j]);
+                                let d = jst::dissipation(
+                                    gas,
+                                    &p,
+                                    wi,
+                                    wj,
+                                    &u[i],
+                                    &u[j],
+                                    &ws_ref.lap[i],
+                                    &ws_ref.lap[j],
+                                    nu,
+                                    s,
+                                );
+                                d.map(|x| -x)
+                            }
+                            None => {
+                                let x = self.faces.centres[f];
+                                let wl = self.reconstruct(ws_ref, i, x);
+                                let wr = self.reconstruct(ws_ref, j, x);
+                                sub(&self.disc.flux.upwind(gas, &wl, &wr, s), fq)
+                            }
+                        };
+                    }
+                } else {
+                    let b = f - ni;
+                    *fq = gas.flux(&ws_ref.bprim[b], s);
+                    if want_d {
+                        *fd = if self.second_order() {
+                            let wl = self.reconstruct(ws_ref, own[f], self.faces.centres[f]);
+                            let n = s.normalize();
+                            let wb = boundary_state(&self.bc[self.face_patch[b]], gas, &wl, n, &self.exterior[b]);
+                            sub(&gas.flux(&wb, s), fq)
+                        } else {
+                            [0.0; 5]
+                        };
+                    }
+                }
+            });
+            ws.face_q = face_q;
+            ws.face_d = face_d;
+        }
+        let gather = |faces: &[Cons], out: &mut [Cons]| {
+            out.par_iter_mut().enumerate().for_each(|(c, r)| {
+                let mut acc = [0.0; 5];
+                for &f in mesh.cell_faces(c) {
+                    acc = if own[f] == c { add(&acc, &faces[f]) } else { sub(&acc, &faces[f]) };
+                }
+                *r = acc;
+            });
+        };
+        gather(&ws.face_q, rq);
+        if let Some(src) = &self.source {
+            rq.par_iter_mut().zip(src).for_each(|(r, s)| *r = sub(r, s));
+        }
+        if let Some(rd) = rd {
+            gather(&ws.face_d, rd);
+        }
+    }
+
+    /// Limiter values φ per cell and primitive variable from the current gradients.
+    fn limit(&self, ws: &mut Workspace) {
+        let lim = self.disc.limiter;
+        if lim == Limiter::None {
+            ws.phi.iter_mut().for_each(|p| *p = [1.0; 5]);
+            return;
+        }
+        let mesh = &self.mesh;
+        let ni = mesh.n_internal_faces();
+        let (own, nei) = (mesh.owner(), mesh.neighbour());
+        let (prim, bprim, grad) = (&ws.prim, &ws.bprim, &ws.grad);
+        ws.phi.par_iter_mut().enumerate().for_each(|(c, phi)| {
+            let w = &prim[c];
+            let (mut lo, mut hi) = (*w, *w);
+            for &f in mesh.cell_faces(c) {
+                let v = if f < ni { &prim[if own[f] == c { nei[f] } else { own[f] }] } else { &bprim[f - ni] };
+                for k in 0..5 {
+                    lo[k] = lo[k].min(v[k]);
+                    hi[k] = hi[k].max(v[k]);
+                }
+            }
+            *phi = [1.0; 5];
+            for &f in mesh.cell_faces(c) {
+                let d = self.faces.centres[f] - self.cells.centroids[c];
+                for k in 0..5 {
+                    let d2 = grad[c][k].dot(d);
+                    let dp = if d2 > 0.0 { hi[k] - w[k] } else { lo[k] - w[k] };
+                    phi[k] = phi[k].min(limiter_value(lim, d2, dp, self.eps2[c]));
+                }
+            }
+        });
+    }
+}
