@@ -77,10 +77,11 @@ pub fn cell_sources(gas: &Gas, mesh: &Mesh, exact: &(dyn Fn(DVec3) -> Prim + Syn
 /// With `three_d` false the state does not depend on z and w = 0.
 pub fn manufactured_state(gamma: f64, three_d: bool) -> impl Fn(DVec3) -> Prim + Sync + Copy {
     use std::f64::consts::PI;
+    const K: f64 = PI;
     move |x: DVec3| {
-        let (sx, cx) = (PI * x.x).sin_cos();
-        let (sy, cy) = (PI * x.y).sin_cos();
-        let (sz, cz) = if three_d { (PI * x.z).sin_cos() } else { (0.0, 1.0) };
+        let (sx, cx) = (K * x.x).sin_cos();
+        let (sy, cy) = (K * x.y).sin_cos();
+        let (sz, cz) = if three_d { (K * x.z).sin_cos() } else { (0.0, 1.0) };
         let rho = 1.0 + 0.1 * sx * cy + if three_d { 0.05 * cz * sx } else { 0.0 };
         let u = 0.5 + 0.1 * cx * sy * cz;
         let v = 0.1 + 0.1 * sx * sy;
@@ -199,4 +200,41 @@ pub fn perturb_interior(mesh: &mut Mesh, fraction: f64, seed: u64, planar: bool)
         };
         pts[v] += fraction * hv * o;
     }
+}
+
+/// Cell averages (1/V) ∫ U(W_e) dV of the conservative exact state: each cell is split into
+/// tetrahedra (face triangles about the face's vertex mean, apex at the cell centroid)
+/// integrated with the symmetric 4-point rule (degree 2), so the average is accurate to O(h³).
+pub fn cell_averages(gas: &Gas, mesh: &Mesh, exact: &(dyn Fn(DVec3) -> Prim + Sync)) -> Vec<Cons> {
+    const A: f64 = 0.585_410_196_624_968_5;
+    const B: f64 = 0.138_196_601_125_010_5;
+    let geom = collar_mesh::geometry::cell_geometry(mesh);
+    let pts = mesh.points();
+    let own = mesh.owner();
+    (0..mesh.n_cells())
+        .into_par_iter()
+        .map(|c| {
+            let x0 = geom.centroids[c];
+            let (mut sum, mut vol) = ([0.0; 5], 0.0);
+            for &f in mesh.cell_faces(c) {
+                let face = mesh.face(f);
+                let sign = if own[f] == c { 1.0 } else { -1.0 };
+                let fc = face.iter().map(|&v| pts[v]).sum::<DVec3>() / face.len() as f64;
+                for k in 0..face.len() {
+                    let (a, b) = (pts[face[k]], pts[face[(k + 1) % face.len()]]);
+                    let v = sign * (a - fc).cross(b - fc).dot(fc - x0) / 6.0;
+                    let corners = [x0, fc, a, b];
+                    for q in 0..4 {
+                        let x = (0..4).map(|r| if r == q { A } else { B } * corners[r]).sum::<DVec3>();
+                        let u = gas.cons(&exact(x));
+                        for m in 0..5 {
+                            sum[m] += 0.25 * v * u[m];
+                        }
+                    }
+                    vol += v;
+                }
+            }
+            sum.map(|s| s / vol)
+        })
+        .collect()
 }

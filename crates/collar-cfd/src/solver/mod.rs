@@ -91,6 +91,9 @@ pub(crate) struct Setup {
 pub(crate) struct Workspace {
     pub prim: Vec<Prim>,
     pub bprim: Vec<Prim>,
+    /// Boundary-face values seen by gradients and limiters (the exterior state on far-field
+    /// faces, the boundary state elsewhere).
+    pub bgrad: Vec<Prim>,
     pub grad: Vec<[DVec3; 5]>,
     pub phi: Vec<[f64; 5]>,
     pub lap: Vec<Cons>,
@@ -154,6 +157,7 @@ impl EulerSolver {
         let ws = Workspace {
             prim: vec![winf; n],
             bprim: vec![winf; nb],
+            bgrad: vec![winf; nb],
             grad: vec![[DVec3::ZERO; 5]; n],
             phi: vec![[1.0; 5]; n],
             lap: vec![[0.0; 5]; n],

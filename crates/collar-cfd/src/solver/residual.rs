@@ -16,7 +16,7 @@
 //! halo cell is computed on both ranks from identical data, so each rank's gather is exact.
 
 use super::{EulerSolver, Setup, Workspace};
-use crate::bc::boundary_state;
+use crate::bc::{Bc, boundary_state};
 use crate::flux::{FluxScheme, flux_central, jst};
 use crate::gas::{Cons, Prim, is_physical};
 use crate::limiter::{Limiter, limiter_value};
@@ -40,6 +40,19 @@ impl EulerSolver {
         let mut d = vec![[0.0; 5]; n];
         self.setup.evaluate(&mut self.ws, u, &mut q, Some(&mut d));
         q.iter().zip(&d).map(|(a, b)| std::array::from_fn(|k| a[k] + b[k])).collect()
+    }
+
+    /// The total numerical flux F̂·S (non-dimensional) through the faces of `patch` for the
+    /// current state, out of the domain; `None` when the mesh has no such patch.
+    pub fn patch_flux(&mut self, patch: &str) -> Option<Cons> {
+        let p = self.setup.mesh.patch_index(patch)?;
+        let u = self.u.clone();
+        let _ = self.residual(&u);
+        let mut sum = [0.0; 5];
+        for f in self.setup.mesh.patches()[p].faces() {
+            sum = add(&sum, &add(&self.ws.face_q[f], &self.ws.face_d[f]));
+        }
+        Some(sum)
     }
 
     /// The residual of `u` split into its central and dissipative parts.
@@ -92,14 +105,18 @@ impl Setup {
         ws.prim.par_iter_mut().zip(u).for_each(|(w, c)| *w = gas.prim(c));
         {
             let prim = &ws.prim;
-            ws.bprim.par_iter_mut().enumerate().for_each(|(b, wb)| {
+            ws.bprim.par_iter_mut().zip(ws.bgrad.par_iter_mut()).enumerate().for_each(|(b, (wb, wg))| {
                 let f = b + ni;
                 let n = self.faces.area_vectors[f].normalize();
-                *wb = boundary_state(&self.bc[self.face_patch[b]], gas, &prim[own[f]], n, &self.exterior[b]);
+                let bc = &self.bc[self.face_patch[b]];
+                *wb = boundary_state(bc, gas, &prim[own[f]], n, &self.exterior[b]);
+                // A far-field face is a ghost cell holding the exterior state; the
+                // characteristic state mixes in the cell value, an O(h) error at the face.
+                *wg = if matches!(bc, Bc::FarField) { self.exterior[b] } else { *wb };
             });
         }
         if want_d && self.second_order() {
-            self.grad.compute(mesh, &ws.prim, &ws.bprim, &mut ws.grad);
+            self.grad.compute(mesh, &ws.prim, &ws.bgrad, &mut ws.grad);
             self.limit(ws);
         }
         let jst_params = match self.disc.flux {
@@ -208,7 +225,7 @@ impl Setup {
         let mesh = &self.mesh;
         let ni = mesh.n_internal_faces();
         let (own, nei) = (mesh.owner(), mesh.neighbour());
-        let (prim, bprim, grad) = (&ws.prim, &ws.bprim, &ws.grad);
+        let (prim, bprim, grad) = (&ws.prim, &ws.bgrad, &ws.grad);
         ws.phi.par_iter_mut().enumerate().for_each(|(c, phi)| {
             let w = &prim[c];
             let (mut lo, mut hi) = (*w, *w);
