@@ -104,3 +104,28 @@ fn mms_first_order_roe_distorted_quads() {
 fn tolerance() -> f64 {
     1e-8
 }
+
+/// The coarsest level solved from the free stream instead of the exact state: the residual
+/// drops six orders and the solution is the same discrete solution.
+#[test]
+fn mms_coarse_solve_from_free_stream_converges_to_the_same_solution() {
+    let disc = second(FluxScheme::Roe(Roe::default()), GradientMethod::LeastSquares);
+    let mesh = common::square(8, PlanarCells::Triangles, 0.03);
+    let (e_exact_start, _) = mms_error(&mesh, disc, false);
+    let gamma = 1.4;
+    let fs = FreeStream::new(0.5, 0.0, 0.0, gamma).unwrap();
+    let exact = manufactured_state(gamma, false);
+    let mut s = EulerSolver::new(mesh.clone(), fs, &common::far_field_all(&mesh), disc).unwrap();
+    for p in ["xmin", "xmax", "ymin", "ymax"] {
+        s.set_exterior(p, exact).unwrap();
+    }
+    s.set_source(cell_sources(&s.gas(), &mesh, &exact)).unwrap();
+    let conv = s.solve(&TimeStepping::new(RkScheme::Jameson5, 3.0, 20_000, 1e-10)).unwrap();
+    eprintln!("from free stream: {} iterations, drop {:.2e}", conv.iterations, conv.drop());
+    assert!(conv.drop() <= 1e-10);
+    let avg = cell_averages(&s.gas(), &mesh, &exact);
+    let cg = s.cell_geometry();
+    let num: f64 = s.state().iter().zip(&avg).zip(&cg.volumes).map(|((u, a), v)| (u[0] - a[0]).powi(2) * v).sum();
+    let e = (num / cg.volumes.iter().sum::<f64>()).sqrt();
+    assert!((e - e_exact_start).abs() < 1e-4 * e, "{e} vs {e_exact_start}");
+}
