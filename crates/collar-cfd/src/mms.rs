@@ -74,7 +74,10 @@ pub fn cell_sources(gas: &Gas, mesh: &Mesh, exact: &(dyn Fn(DVec3) -> Prim + Syn
 }
 
 /// A smooth subsonic manufactured state on the unit square/cube (non-dimensional, M ≈ 0.5–0.7).
-/// With `three_d` false the state does not depend on z and w = 0.
+/// With `three_d` false the state does not depend on z and w = 0. Every velocity component
+/// that crosses a boundary of the unit square/cube keeps one sign there (u ≈ 0.5, v, w ≥ 0.05):
+/// where u·n passes through 0 the far-field condition switches its upwind side, and on 4³
+/// meshes that switch kept the iterations from converging.
 pub fn manufactured_state(gamma: f64, three_d: bool) -> impl Fn(DVec3) -> Prim + Sync + Copy {
     use std::f64::consts::PI;
     const K: f64 = PI;
@@ -85,7 +88,7 @@ pub fn manufactured_state(gamma: f64, three_d: bool) -> impl Fn(DVec3) -> Prim +
         let rho = 1.0 + 0.1 * sx * cy + if three_d { 0.05 * cz * sx } else { 0.0 };
         let u = 0.5 + 0.1 * cx * sy * cz;
         let v = 0.1 + 0.1 * sx * sy;
-        let w = if three_d { 0.05 * sz * cx } else { 0.0 };
+        let w = if three_d { 0.1 + 0.05 * sz * cx } else { 0.0 };
         let p = 1.0 / gamma + 0.05 * cx * cy + if three_d { 0.02 * sz } else { 0.0 };
         [rho, u, v, w, p]
     }

@@ -129,3 +129,42 @@ fn mms_coarse_solve_from_free_stream_converges_to_the_same_solution() {
     let e = (num / cg.volumes.iter().sum::<f64>()).sqrt();
     assert!((e - e_exact_start).abs() < 1e-4 * e, "{e} vs {e_exact_start}");
 }
+
+/// 3-D sequences: `kind` cells of the unit cube with interior points moved smoothly.
+fn order_3d(kind: collar_mesh::generate::BoxCells, levels: &[usize]) -> (f64, Vec<f64>) {
+    use collar_mesh::generate::box_mesh;
+    use glam::DVec3;
+    use std::f64::consts::TAU;
+    let disc = second(FluxScheme::Roe(Roe::default()), GradientMethod::LeastSquares);
+    let (mut h, mut e) = (Vec::new(), Vec::new());
+    for &n in levels {
+        let t = Instant::now();
+        let mut m = box_mesh([n, n, n], DVec3::ZERO, DVec3::ONE, kind).unwrap();
+        for p in m.points_mut() {
+            let s = 0.03 * (TAU * p.x).sin() * (TAU * p.y).sin() * (TAU * p.z).sin();
+            *p += DVec3::new(s, -s, s);
+        }
+        let (err, it) = mms_error(&m, disc, true);
+        eprintln!("{kind:?} n={n}: error {err:.4e} after {it} iterations ({:.2} s)", t.elapsed().as_secs_f64());
+        h.push(1.0 / n as f64);
+        e.push(err);
+    }
+    let p = fitted_order(&h, &e);
+    eprintln!("{kind:?}: fitted order {p:.3} from {e:?}");
+    (p, e)
+}
+
+#[test]
+fn mms_second_order_roe_lsq_distorted_hexahedra_3d() {
+    let (p, e) = order_3d(collar_mesh::generate::BoxCells::Hexahedra, &[4, 8, 12]);
+    assert!((p - 2.0).abs() < 0.1, "order {p} from {e:?}");
+}
+
+/// Tetrahedra reach the asymptotic range later: 3/6/9 gives 1.69 (local 1.60, 1.86), so the
+/// default run skips this; the finer sequence takes about a minute in release mode.
+#[test]
+#[ignore]
+fn mms_second_order_roe_lsq_distorted_tetrahedra_3d() {
+    let (p, e) = order_3d(collar_mesh::generate::BoxCells::Tetrahedra, &[6, 9, 12]);
+    assert!((p - 2.0).abs() < 0.1, "order {p} from {e:?}");
+}
