@@ -7,7 +7,10 @@
 //! with λ_ij = (|ū·n| + c̄)|S| at the arithmetic mean state, the pressure sensor
 //! ν_i = |Σ_k (p_k − p_i)| / Σ_k (p_k + p_i), ε⁽²⁾ = κ₂ max(ν_i, ν_j) and
 //! ε⁽⁴⁾ = max(0, κ₄ − ε⁽²⁾). The flux is F̂ = ½(F_i + F_j)·S − D_ij. L is an undivided
-//! Laplacian over the face neighbours (boundary faces do not contribute).
+//! Laplacian over the face neighbours; a boundary face contributes a ghost cell 2U_b − U_i
+//! mirrored about the face (U_b: the exterior state on far-field faces, the boundary state
+//! elsewhere), which keeps L = O(h²) in boundary cells. No dissipation acts across boundary
+//! faces (their flux is F(W_b)·S).
 
 use crate::gas::{Cons, Gas, Prim};
 use glam::DVec3;

@@ -37,7 +37,8 @@ pub enum Order {
 pub struct Discretization {
     /// Convective flux.
     pub flux: FluxScheme,
-    /// First or second order (ignored by JST, which is central and uses cell values).
+    /// First or second order. JST is central with cell values on internal faces either way;
+    /// `Second` reconstructs its boundary-face states (needed for second order at boundaries).
     pub order: Order,
     /// Gradient method of the reconstruction.
     pub gradient: GradientMethod,

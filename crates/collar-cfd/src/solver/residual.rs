@@ -77,7 +77,10 @@ fn sub(a: &Cons, b: &Cons) -> Cons {
 
 impl Setup {
     fn second_order(&self) -> bool {
-        self.disc.order == super::Order::Second && !matches!(self.disc.flux, FluxScheme::Jst(_))
+        // JST never reconstructs on internal faces (it is central with cell values), but with
+        // `Order::Second` its boundary faces see the reconstructed state: the cell value is
+        // O(h) off at the face, which cost JST half an order.
+        self.disc.order == super::Order::Second
     }
 
     /// Reconstructed primitive state of cell `c` at point `x`.
@@ -124,20 +127,26 @@ impl Setup {
             _ => None,
         };
         if jst_params.is_some() {
-            let prim = &ws.prim;
+            let (prim, bgrad) = (&ws.prim, &ws.bgrad);
             ws.lap.par_iter_mut().zip(ws.sensor.par_iter_mut()).enumerate().for_each(|(c, (l, s))| {
                 let mut lap = [0.0; 5];
                 let (mut num, mut den) = (0.0, 0.0);
                 for &f in mesh.cell_faces(c) {
-                    if f >= ni {
-                        continue;
-                    }
-                    let k = if own[f] == c { nei[f] } else { own[f] };
+                    let (uk, pk) = if f < ni {
+                        let k = if own[f] == c { nei[f] } else { own[f] };
+                        (u[k], prim[k][4])
+                    } else {
+                        // A ghost cell mirrored about the face, 2 U_b − U_i: a one-sided
+                        // Laplacian would be O(h) instead of O(h²) at the boundary.
+                        let wb = &bgrad[f - ni];
+                        let ub = gas.cons(wb);
+                        (std::array::from_fn(|q| 2.0 * ub[q] - u[c][q]), 2.0 * wb[4] - prim[c][4])
+                    };
                     for q in 0..5 {
-                        lap[q] += u[k][q] - u[c][q];
+                        lap[q] += uk[q] - u[c][q];
                     }
-                    num += prim[k][4] - prim[c][4];
-                    den += prim[k][4] + prim[c][4];
+                    num += pk - prim[c][4];
+                    den += pk + prim[c][4];
                 }
                 *l = lap;
                 *s = if den > 0.0 { num.abs() / den } else { 0.0 };
