@@ -114,13 +114,12 @@ impl FreeStream {
 
     /// Checks every field again (the struct is public, so fields may have been edited).
     pub fn validate(&self) -> Result<(), CfdError> {
-        let f = FreeStream::new(self.mach, self.alpha, self.beta, self.gas.gamma)?;
+        FreeStream::new(self.mach, self.alpha, self.beta, self.gas.gamma)?;
         for (name, value) in [("pressure", self.pressure), ("temperature", self.temperature)] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(CfdError::Input { name, value, reason: "must be finite and > 0" });
             }
         }
-        let _ = f;
         Ok(())
     }
 

@@ -172,7 +172,6 @@ pub fn perturb_interior(mesh: &mut Mesh, fraction: f64, seed: u64, planar: bool)
     }
     if planar {
         // In an extruded layer only the side (edge) patches bound the plane.
-        let ni = mesh.n_internal_faces();
         for p in mesh.patches().iter().filter(|p| p.name != "front" && p.name != "back") {
             for f in p.faces() {
                 for &v in mesh.face(f) {
@@ -180,7 +179,6 @@ pub fn perturb_interior(mesh: &mut Mesh, fraction: f64, seed: u64, planar: bool)
                 }
             }
         }
-        let _ = ni;
     }
     let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
     let mut rnd = move || {

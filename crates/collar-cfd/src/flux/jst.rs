@@ -54,3 +54,36 @@ pub fn dissipation(
     let e4 = (p.k4 - e2).max(0.0);
     std::array::from_fn(|k| lambda * (e2 * (uj[k] - ui[k]) - e4 * (lj[k] - li[k])))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jst_dissipation_vanishes_for_equal_states_and_is_antisymmetric() {
+        let g = Gas::new(1.4).unwrap();
+        let p = Jst::default();
+        let (wi, wj) = ([1.0, 0.5, 0.1, 0.0, 0.7], [0.9, 0.45, 0.12, 0.01, 0.65]);
+        let (ui, uj) = (g.cons(&wi), g.cons(&wj));
+        let (li, lj) = ([0.01, 0.02, -0.01, 0.0, 0.03], [-0.02, 0.01, 0.0, 0.01, 0.02]);
+        let s = DVec3::new(0.3, 0.4, 0.0);
+        // Equal states and equal Laplacians: no dissipation.
+        let d0 = dissipation(&g, &p, &wi, &wi, &ui, &ui, &li, &li, 0.3, s);
+        assert!(d0.iter().all(|x| x.abs() < 1e-16), "{d0:?}");
+        // Seen from the neighbour (swapped sides, reversed normal) the same amount, opposite sign
+        // in the flux F̂ = F_c − D: D_ji(−S) = −D_ij(S).
+        for nu in [0.0, 0.01, 0.2] {
+            let a = dissipation(&g, &p, &wi, &wj, &ui, &uj, &li, &lj, nu, s);
+            let b = dissipation(&g, &p, &wj, &wi, &uj, &ui, &lj, &li, nu, -s);
+            for k in 0..5 {
+                assert!((a[k] + b[k]).abs() < 1e-16, "{k}: {} {}", a[k], b[k]);
+            }
+            // λ = (|ū·n| + c̄)|S| and ε⁽²⁾ = κ₂ν, ε⁽⁴⁾ = max(0, κ₄ − ε⁽²⁾) on the density.
+            let wm: Prim = std::array::from_fn(|k| 0.5 * (wi[k] + wj[k]));
+            let lam = (wm[1] * s.x + wm[2] * s.y).abs() + g.sound_speed(&wm) * s.length();
+            let (e2, e4) = (p.k2 * nu, (p.k4 - p.k2 * nu).max(0.0));
+            let expect = lam * (e2 * (uj[0] - ui[0]) - e4 * (lj[0] - li[0]));
+            assert!((a[0] - expect).abs() < 1e-16, "{} vs {expect}", a[0]);
+        }
+    }
+}
