@@ -136,7 +136,7 @@ impl FreeStream {
         [1.0, u.x, u.y, u.z, 1.0 / self.gas.gamma]
     }
 
-    /// Pressure scale ρ∞a∞² = γp∞ in Pa: p[Pa] = p̂ · γ p∞.
+    /// Pressure scale ρ∞a∞² = γp∞ in Pa: p (Pa) = p̂ · γ p∞.
     pub fn pressure_scale(&self) -> f64 {
         self.gas.gamma * self.pressure
     }
