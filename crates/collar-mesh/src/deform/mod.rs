@@ -27,7 +27,7 @@ pub use wls::{LinearMotion, WlsOperator, polar_rotation, rotation_matrix, rotati
 
 use crate::geometry::polygon_area_centre;
 use crate::mesh::Mesh;
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use thiserror::Error;
 
 /// Errors of the mesh deformation.
@@ -94,18 +94,49 @@ pub struct DeformParams {
     pub mode: DeformMode,
     /// SIDW parameters (unused in [`DeformMode::Linear`]).
     pub sidw: SidwParams,
+    /// Patch-wise linear SIDW with taper radius R (m), off if `None`: each wall patch's own
+    /// rigid + linear motion is fitted (weighted least squares, like (a)) to the values SIDW
+    /// spreads, and every source of that patch carries the patch's linear map T_p as a gradient:
+    /// Δx_k = Σ_j W_kj (ε_j + φ(r_kj) T_p(j) (x_k − x_j)), φ a Wendland C² taper of radius R
+    /// ([`SidwOperator::apply_linear`]). Several bodies that move differently (slat, main element,
+    /// flap) then each carry their own rotation into their boundary layer instead of a
+    /// translation (plain IDW reproduces only constants, so next to a rotating wall it shears the
+    /// cells by the rotation angle). Patches whose nodes are coplanar or collinear get T_p = 0.
+    /// Default `None`.
+    pub patch_linear: Option<f64>,
+    /// Fixed patches keep their position in [`DeformMode::LinearAndSidw`] too: their SIDW value
+    /// is −(s + T x) instead of 0, so the far field does not follow the fitted linear motion
+    /// (for a body clamped to a symmetry plane, e.g. a bending half wing, whose fit is far from
+    /// rigid). Default `false`.
+    pub hold_fixed: bool,
 }
 
 impl Default for DeformParams {
     fn default() -> Self {
-        DeformParams { mode: DeformMode::LinearAndSidw, sidw: SidwParams::default() }
+        DeformParams {
+            mode: DeformMode::LinearAndSidw,
+            sidw: SidwParams::default(),
+            patch_linear: None,
+            hold_fixed: false,
+        }
     }
 }
 
 impl DeformParams {
     /// Parameters with the given mode and SIDW settings.
     pub fn new(mode: DeformMode, sidw: SidwParams) -> Self {
-        DeformParams { mode, sidw }
+        DeformParams { mode, sidw, patch_linear: None, hold_fixed: false }
+    }
+
+    /// The same parameters with patch-wise linear SIDW of taper radius R (m) on, or off with
+    /// `None` ([`Self::patch_linear`]).
+    pub fn with_patch_linear(self, patch_linear: Option<f64>) -> Self {
+        DeformParams { patch_linear, ..self }
+    }
+
+    /// The same parameters with fixed patches held in place or not ([`Self::hold_fixed`]).
+    pub fn with_hold_fixed(self, hold_fixed: bool) -> Self {
+        DeformParams { hold_fixed, ..self }
     }
 }
 
@@ -138,9 +169,18 @@ pub struct HierarchicalDeformer {
     wall_nodes: Vec<usize>,
     /// Positions in `wall_nodes` of the nodes the mesh does not follow beyond (a).
     transpiration: Vec<usize>,
-    n_fixed: usize,
+    /// Nodes of the fixed patches that are not wall nodes (sorted).
+    fixed_nodes: Vec<usize>,
+    hold_fixed: bool,
     wls: Option<WlsOperator>,
     sidw: Option<SidwOperator>,
+    /// Patch-wise fits for [`DeformParams::patch_linear`]: the operator and the positions of the
+    /// patch's nodes in `wall_nodes`.
+    patch_fits: Vec<(WlsOperator, Vec<usize>)>,
+    /// Taper radius (m) of the patch-wise gradients.
+    patch_radius: f64,
+    /// SIDW source positions (wall nodes, then fixed nodes), kept for patch-wise linear SIDW.
+    sources: Vec<DVec3>,
 }
 
 impl HierarchicalDeformer {
@@ -181,22 +221,41 @@ impl HierarchicalDeformer {
         };
         let fixed_nodes: Vec<usize> =
             mesh.patch_points(fixed).into_iter().filter(|v| wall_nodes.binary_search(v).is_err()).collect();
+        let mut patch_fits = Vec::new();
+        if params.patch_linear.is_some() && params.mode != DeformMode::Linear {
+            for &p in walls {
+                let (nodes, w) = lumped_wall_weights(mesh, &[p]);
+                let x: Vec<DVec3> = nodes.iter().map(|&v| pts[v]).collect();
+                let Ok(op) = WlsOperator::new(&x, &w) else { continue };
+                let at: Vec<usize> = nodes.iter().filter_map(|v| wall_nodes.binary_search(v).ok()).collect();
+                debug_assert_eq!(at.len(), nodes.len());
+                patch_fits.push((op, at));
+            }
+        }
+        let mut sources = Vec::new();
         let sidw = match params.mode {
             DeformMode::Linear => None,
             _ => {
-                let mut sources = wall_x;
+                sources = wall_x;
                 sources.extend(fixed_nodes.iter().map(|&v| pts[v]));
                 Some(SidwOperator::new(pts, &sources, params.sidw)?)
             }
         };
+        if patch_fits.is_empty() {
+            sources = Vec::new();
+        }
         Ok(HierarchicalDeformer {
             mode: params.mode,
             reference: pts.to_vec(),
             wall_nodes,
             transpiration,
-            n_fixed: fixed_nodes.len(),
+            fixed_nodes,
+            hold_fixed: params.hold_fixed,
             wls,
             sidw,
+            patch_fits,
+            patch_radius: params.patch_linear.unwrap_or(0.0),
+            sources,
         })
     }
 
@@ -242,10 +301,30 @@ impl HierarchicalDeformer {
             for &i in &self.transpiration {
                 values[i] = DVec3::ZERO;
             }
-            values.extend(std::iter::repeat_n(DVec3::ZERO, self.n_fixed));
-            let spread = sidw.apply(&values)?;
+            match (&motion, self.hold_fixed) {
+                (Some(m), true) => values.extend(self.fixed_nodes.iter().map(|&v| -m.displacement(self.reference[v]))),
+                _ => values.extend(std::iter::repeat_n(DVec3::ZERO, self.fixed_nodes.len())),
+            }
+            let spread = if self.patch_fits.is_empty() {
+                sidw.apply(&values)?
+            } else {
+                let mut gradients = vec![DMat3::ZERO; values.len()];
+                for (op, at) in &self.patch_fits {
+                    let v: Vec<DVec3> = at.iter().map(|&i| values[i]).collect();
+                    let t = op.fit(&v)?.linear;
+                    for &i in at {
+                        gradients[i] = t;
+                    }
+                }
+                sidw.apply_linear(&self.reference, &self.sources, &values, &gradients, self.patch_radius)?
+            };
             for (d, s) in displacements.iter_mut().zip(spread) {
                 *d += s;
+            }
+        }
+        if self.hold_fixed && self.sidw.is_some() {
+            for &v in &self.fixed_nodes {
+                displacements[v] = DVec3::ZERO;
             }
         }
         // Carried wall nodes take their prescribed displacement exactly; transpiration nodes keep
@@ -275,7 +354,6 @@ mod tests {
     use super::*;
     use crate::generate::{BOX_PATCHES, BoxCells, box_mesh_with_cavity};
     use crate::quality::Quality;
-    use glam::DMat3;
 
     /// A tetrahedral box [−1, 1]³ around a cubic cavity [−⅓, ⅓]³ (the "wall").
     fn cavity_mesh(kind: BoxCells) -> Mesh {
@@ -430,6 +508,37 @@ mod tests {
         let expect: Vec<DVec3> = a.transpiration.iter().zip(&b.transpiration).map(|(p, q)| (*q - *p) * 2.0).collect();
         assert_eq!(v, expect);
         assert!(transpiration_velocity(&a, &b, 0.0).is_none());
+    }
+
+    /// With `hold_fixed` the far field stays exactly in place in (a)+(b); patch-wise linear
+    /// SIDW carries a rigid rotation of the wall into the volume like (a) does.
+    #[test]
+    fn hold_fixed_keeps_the_far_field_and_patch_linear_sidw_carries_rotations() {
+        let mesh = cavity_mesh(BoxCells::Tetrahedra);
+        let wall = mesh.patch_index("cavity").unwrap();
+        let far: Vec<usize> = BOX_PATCHES.iter().map(|p| mesh.patch_index(p).unwrap()).collect();
+        let bend = |x: DVec3| DVec3::new(0.0, 0.0, 0.4 * x.x * x.x) + DVec3::new(0.05, 0.0, 0.0);
+        let params = DeformParams::new(DeformMode::LinearAndSidw, SidwParams::new(3.0, 1e-2, 8)).with_hold_fixed(true);
+        let def = HierarchicalDeformer::new(&mesh, &[wall], &far, &params).unwrap();
+        let wall_dx: Vec<DVec3> = def.wall_nodes().iter().map(|&v| bend(mesh.points()[v])).collect();
+        let out = def.deform(&wall_dx).unwrap();
+        for v in mesh.patch_points(&far) {
+            assert_eq!(out.displacements[v], DVec3::ZERO);
+        }
+        // A rigid rotation of the wall without fixed patches: patch-wise linear SIDW (untapered)
+        // reproduces it in the volume, plain SIDW (constants only) does not.
+        let r = rotation_matrix(DVec3::new(0.0, 0.0, 0.2)) - DMat3::IDENTITY;
+        let err = |patch: Option<f64>| {
+            let p = DeformParams::new(DeformMode::Sidw, SidwParams::new(3.0, 1e-2, 8)).with_patch_linear(patch);
+            let d = HierarchicalDeformer::new(&mesh, &[wall], &[], &p).unwrap();
+            let dx: Vec<DVec3> = d.wall_nodes().iter().map(|&v| r * mesh.points()[v]).collect();
+            let out = d.deform(&dx).unwrap();
+            let x = DVec3::new(2.0 / 3.0, 0.0, 0.0);
+            let v = (0..mesh.n_points()).find(|&v| (mesh.points()[v] - x).length() < 1e-12).unwrap();
+            (out.displacements[v] - r * x).length()
+        };
+        let (plain, patch) = (err(None), err(Some(1e9)));
+        assert!(patch < 1e-8 && plain > 1e-2, "patch-linear {patch:.3e}, plain {plain:.3e}");
     }
 
     #[test]

@@ -17,7 +17,7 @@
 //! applying the operator is a parallel sparse product.
 
 use super::DeformError;
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
@@ -180,11 +180,75 @@ impl SidwOperator {
         }
         Ok((0..self.n_targets()).into_par_iter().map(|k| self.row(k).map(|(j, w)| values[j] * w).sum()).collect())
     }
+
+    /// Interpolation of source-wise linear fields: Σ_j W_kj (v_j + φ(r_kj) G_j (x_k − x_j)) at
+    /// the targets `targets` (m), each source j at `sources[j]` (m) carrying the value v_j and
+    /// the gradient G_j (e.g. the linear part of its wall patch's own motion), with the
+    /// Wendland C² taper φ(r) = (1 − r/R)⁴ (1 + 4r/R) for r = ‖x_k − x_j‖ < R = `radius` (m), 0
+    /// beyond (the first-order term holds near the source only; untapered, a rotation would be
+    /// extrapolated to every far target whose row holds only wall sources). With G = 0 this is
+    /// [`Self::apply`]; a linear field is reproduced to O(r/R) on rows whose sources are close.
+    pub fn apply_linear(
+        &self,
+        targets: &[DVec3],
+        sources: &[DVec3],
+        values: &[DVec3],
+        gradients: &[DMat3],
+        radius: f64,
+    ) -> Result<Vec<DVec3>, DeformError> {
+        if !(radius > 0.0) {
+            return Err(DeformError::Input(format!("SIDW gradient radius must be > 0 m, got {radius}")));
+        }
+        let n = self.n_sources;
+        if values.len() != n || sources.len() != n || gradients.len() != n || targets.len() != self.n_targets() {
+            return Err(DeformError::Input(format!(
+                "SIDW with gradients: {} targets, {} sources, {} values, {} gradients for a {} × {n} operator",
+                targets.len(),
+                sources.len(),
+                values.len(),
+                gradients.len(),
+                self.n_targets()
+            )));
+        }
+        Ok((0..self.n_targets())
+            .into_par_iter()
+            .map(|k| {
+                self.row(k)
+                    .map(|(j, w)| {
+                        let r = targets[k] - sources[j];
+                        let t = (r.length() / radius).min(1.0);
+                        let phi = (1.0 - t).powi(4) * (1.0 + 4.0 * t);
+                        (values[j] + gradients[j] * r * phi) * w
+                    })
+                    .sum()
+            })
+            .collect())
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Sources carrying the gradient of a linear field reproduce it at every target.
+    #[test]
+    fn apply_linear_reproduces_a_linear_field() {
+        let sources = grid(4, 1.0, 0.0);
+        let targets = grid(5, 0.7, 0.3);
+        let op = SidwOperator::new(&targets, &sources, SidwParams::new(3.0, 1e-2, 4)).unwrap();
+        let g = DMat3::from_cols(DVec3::new(0.1, -0.2, 0.3), DVec3::new(0.0, 0.5, 0.1), DVec3::new(-0.4, 0.2, 0.05));
+        let c = DVec3::new(0.3, -0.1, 0.2);
+        let values: Vec<DVec3> = sources.iter().map(|&x| c + g * x).collect();
+        let out = op.apply_linear(&targets, &sources, &values, &vec![g; sources.len()], 1e9).unwrap();
+        for (x, u) in targets.iter().zip(out) {
+            assert!((u - (c + g * *x)).length() < 1e-7);
+        }
+        // Beyond the radius the gradients are not used: plain SIDW.
+        let plain = op.apply(&values).unwrap();
+        let tapered = op.apply_linear(&targets, &sources, &values, &vec![g; sources.len()], 1e-9).unwrap();
+        assert!(plain.iter().zip(&tapered).all(|(a, b)| (*a - *b).length() < 1e-15));
+        assert!(op.apply_linear(&targets, &sources[1..], &values, &[g], 1.0).is_err());
+    }
 
     fn grid(n: usize, scale: f64, offset: f64) -> Vec<DVec3> {
         let mut v = Vec::new();

@@ -1,0 +1,86 @@
+//! Issue 9 acceptance: the three-element high-lift airfoil (`data/multielement/generate.py`,
+//! Gmsh 4.15: boundary-layer quadrilaterals, triangles outside, one extruded layer) with slat
+//! and flap rotated 30° about their hinges. Measured numbers: `docs/mesh-deformation.md`.
+
+mod common;
+
+use collar_mesh::CellShape;
+use collar_mesh::deform::Diffusivity;
+use common::{Deformer, Method, multielement, multielement_wall_dx, rel, summary};
+
+#[test]
+fn the_multielement_mesh_has_a_quadrilateral_boundary_layer() {
+    let case = multielement("multielement.msh").unwrap();
+    let m = &case.mesh;
+    m.check().unwrap();
+    let count = |s| (0..m.n_cells()).filter(|&c| m.cell_shape(c) == s).count();
+    assert_eq!(count(CellShape::Hexahedron), 3357, "boundary-layer quadrilaterals, extruded");
+    assert_eq!(count(CellShape::Prism), 6577, "triangles, extruded");
+    let q = summary(m);
+    assert_eq!(q.n_inverted_cells, 0);
+    assert!((q.max_non_orthogonality.to_degrees() - 37.41).abs() < 0.01);
+    assert!((q.max_skewness - 0.424).abs() < 1e-3);
+}
+
+/// No inverted cells at 30° for SIDW and WLS + SIDW with ξ = 10⁻², 10⁻³ (ξ = 10⁻¹ inverts two
+/// cells). The thesis's bound (< 5 % increase of the maximum non-orthogonality and skewness) is
+/// NOT met on this mesh: the 30° relative rotation of slat and flap against the fixed main
+/// element is absorbed in gaps of ~0.03 chord; the measured increases are pinned here as upper
+/// bounds so that a regression shows.
+#[test]
+fn slat_and_flap_at_30_deg_leave_no_inverted_cells_with_sidw() {
+    let case = multielement("multielement.msh").unwrap();
+    let q0 = summary(&case.mesh);
+    // (method, bound on the relative increase of max non-orthogonality, of max skewness)
+    let cases = [
+        (Method::Sidw(1e-2, None), 0.77, 0.87),
+        (Method::Sidw(1e-3, None), 0.67, 0.87),
+        (Method::Hierarchical(1e-2, None), 0.99, 1.37),
+        (Method::Hierarchical(1e-3, None), 0.84, 1.37),
+        (Method::Sidw(1e-2, Some(0.05)), 0.79, 0.26),
+        (Method::Sidw(1e-3, Some(0.05)), 0.71, 0.30),
+    ];
+    for (m, bound_n, bound_s) in cases {
+        let d = Deformer::new(&case, m);
+        let moved = d.deformed(&case.mesh, &multielement_wall_dx(&case.mesh, d.wall_nodes(), 30.0));
+        moved.check().unwrap();
+        let q = summary(&moved);
+        assert_eq!(q.n_inverted_cells, 0, "{}", m.name());
+        assert_eq!(q.n_inverted_faces, 0, "{}", m.name());
+        let (rn, rs) = (rel(q.max_non_orthogonality, q0.max_non_orthogonality), rel(q.max_skewness, q0.max_skewness));
+        assert!(
+            rn < bound_n && rs < bound_s,
+            "{}: +{:.1} % non-orth., +{:.1} % skewness",
+            m.name(),
+            100.0 * rn,
+            100.0 * rs
+        );
+    }
+}
+
+/// The skewness part of the thesis's bound holds up to 15° with patch-linear SIDW (ξ = 10⁻³:
+/// +0.35 % at 15°, +28 % at 30°); the maximum non-orthogonality grows by ~0.65° per degree of
+/// deflection from the first degree on (+8.9 % at 5°), in the slat–main and main–flap gaps.
+#[test]
+fn skewness_stays_within_5_percent_up_to_15_deg_with_patch_linear_sidw() {
+    let case = multielement("multielement.msh").unwrap();
+    let q0 = summary(&case.mesh);
+    let d = Deformer::new(&case, Method::Sidw(1e-3, Some(0.05)));
+    let q = summary(&d.deformed(&case.mesh, &multielement_wall_dx(&case.mesh, d.wall_nodes(), 15.0)));
+    let (rn, rs) = (rel(q.max_non_orthogonality, q0.max_non_orthogonality), rel(q.max_skewness, q0.max_skewness));
+    assert!(rs < 0.05, "+{:.2} % skewness", 100.0 * rs);
+    assert!(rn < 0.27, "+{:.2} % non-orthogonality", 100.0 * rn);
+    assert_eq!(q.n_inverted_cells, 0);
+}
+
+/// The Laplacian baseline fails on the same case, as the thesis reports: inverted cells at 30°.
+#[test]
+fn the_laplacian_baseline_inverts_cells_at_30_deg() {
+    let case = multielement("multielement.msh").unwrap();
+    for (diffusivity, at_least) in [(Diffusivity::Uniform, 1000), (Diffusivity::InverseDistance { exponent: 2.0 }, 20)]
+    {
+        let d = Deformer::new(&case, Method::Laplace(diffusivity));
+        let q = summary(&d.deformed(&case.mesh, &multielement_wall_dx(&case.mesh, d.wall_nodes(), 30.0)));
+        assert!(q.n_inverted_cells >= at_least, "{diffusivity:?}: {} inverted", q.n_inverted_cells);
+    }
+}
