@@ -106,8 +106,15 @@ fn plot_curves(path: &Path, curves: &[(Method, Curve)]) -> Res {
     let root = SVGBackend::new(path, (1000, 420)).into_drawing_area();
     root.fill(&WHITE)?;
     let panels = root.split_evenly((1, 2));
-    let shown: Vec<_> =
-        curves.iter().filter(|(m, _)| matches!(m, Method::Hierarchical(_, None) | Method::Sidw(_, None))).collect();
+    // ξ = 10⁻¹ inverts cells from 25° on (its curve would only set the scale): CSV only.
+    let shown: Vec<_> = curves
+        .iter()
+        .filter(|(m, _)| match m {
+            Method::Hierarchical(xi, None) | Method::Sidw(xi, None) => *xi < 0.05,
+            Method::Sidw(xi, Some(_)) => *xi == 1e-3,
+            _ => false,
+        })
+        .collect();
     for (k, (panel, title)) in panels.iter().zip(["max non-orthogonality", "max skewness"]).enumerate() {
         let ymax = shown
             .iter()
@@ -122,7 +129,8 @@ fn plot_curves(path: &Path, curves: &[(Method, Curve)]) -> Res {
             .build_cartesian_2d(0.0..30.0, 0.0..ymax)?;
         chart.configure_mesh().x_desc("slat and flap deflection (deg)").y_desc("increase (%)").draw()?;
         for (i, (m, c)) in shown.iter().enumerate() {
-            let colour = Palette99::pick(i % 4);
+            let colour =
+                if matches!(m, Method::Sidw(_, Some(_))) { BLACK.to_rgba() } else { Palette99::pick(i % 3).to_rgba() };
             let style =
                 if matches!(m, Method::Hierarchical(..)) { colour.stroke_width(2) } else { colour.stroke_width(1) };
             chart
@@ -135,7 +143,12 @@ fn plot_curves(path: &Path, curves: &[(Method, Curve)]) -> Res {
                 )?;
             }
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
     }
     root.present()?;
     Ok(())
