@@ -182,6 +182,18 @@ fn main() -> ExitCode {
                 );
                 ExitCode::SUCCESS
             }
+            Ok(case::Loaded::Ase(c)) => {
+                println!(
+                    "{}: ok (aeroservoelastic: {} coordinates, {} sensors, {} speeds, {} simulations{})",
+                    case.display(),
+                    c.model.structure().size(),
+                    c.model.sensors().len(),
+                    c.speeds.len(),
+                    c.simulations.len(),
+                    if c.digital.is_some() { ", digital law" } else { "" }
+                );
+                ExitCode::SUCCESS
+            }
             Ok(case::Loaded::Gust(c)) => {
                 println!(
                     "{}: ok (gust: {} modes, {} boxes, {} gradients, {} monitors{})",
@@ -255,6 +267,7 @@ fn main() -> ExitCode {
                 case::Loaded::Static(s) => return run_static_case(&s, &out),
                 case::Loaded::Trim(t) => return run_trim_case(&t, &out),
                 case::Loaded::Gust(g) => return run_gust_case(&g, &out),
+                case::Loaded::Ase(a) => return run_ase_case(&a, &out),
             };
             let results = match run::run_flutter(&c) {
                 Ok(r) => r,
@@ -544,6 +557,54 @@ SOL {sol}
         return ExitCode::from(3);
     }
     println!("results: {}/ (collar.f06, summary.json)", out.display());
+    ExitCode::SUCCESS
+}
+
+fn run_ase_case(c: &case::AseCase, out: &Path) -> ExitCode {
+    let r = match collar_cli::run_ase::run_ase(c) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: the aeroservoelastic analysis failed: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Err(e) = collar_cli::run_ase::write_ase(c, &r, out) {
+        eprintln!("error: cannot write results to {}: {e}", out.display());
+        return ExitCode::from(3);
+    }
+    let title = if c.title.is_empty() { c.path.display().to_string() } else { c.title.clone() };
+    println!("{title}");
+    let vf = r.open_flutter_speed;
+    let line = |what: &str, s: &collar_analysis::ase::sweep::AseSweep| match s.flutter() {
+        Some(f) => println!(
+            "  {what:>12} flutter: V = {:.3} m/s ({:+.1} %), f = {:.3} Hz",
+            f.speed,
+            100.0 * (f.speed / vf - 1.0),
+            f.frequency_hz
+        ),
+        None => println!("  {what:>12} flutter: none up to {:.1} m/s", s.speeds[s.speeds.len() - 1]),
+    };
+    line("open-loop", &r.open);
+    line("analog", &r.closed);
+    if let Some(d) = &r.digital {
+        line("digital", d);
+    }
+    if let Some((p, i)) = &r.gains {
+        let fmt =
+            |m: &faer::Mat<f64>| (0..m.ncols()).map(|j| format!("{:.5}", m[(0, j)])).collect::<Vec<_>>().join(", ");
+        println!("  gains: D_P = [{}], D_I = [{}]", fmt(p), fmt(i));
+    }
+    for (spec, (speed, s)) in c.simulations.iter().zip(&r.simulations) {
+        let dmax = s.delta.iter().map(|d| d[0].abs()).fold(0.0, f64::max);
+        println!(
+            "  simulation {:>16}: {} loop at {speed:.2} m/s, {}, max |δ| = {:.2}°",
+            spec.name,
+            spec.controller.key(),
+            if s.diverged { "diverged" } else { "bounded" },
+            dmax.to_degrees()
+        );
+    }
+    println!("results: {}/ (summary.json, vg-open.svg, vg-closed.svg, root-locus.svg, …)", out.display());
     ExitCode::SUCCESS
 }
 

@@ -240,6 +240,7 @@ fn examples_pass_check() {
         "examples/agard445/modes.toml",
         "examples/cantilever/modes.toml",
         "examples/stick-aircraft/modes.toml",
+        "examples/bact-ase/closed-loop.toml",
     ] {
         let out = collar(&["check", root().join(case).to_str().unwrap()], &root());
         assert!(out.status.success(), "{}", stderr(&out));

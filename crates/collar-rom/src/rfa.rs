@@ -257,7 +257,7 @@ pub fn roger_matrices_constrained(
     if let Some(b) = lags.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
         return Err(RfaError::Invalid(format!("lag root β = {b} must be a finite number > 0")));
     }
-    check_distinct(&lags, "the lag roots β")?;
+    check_distinct(lags, "the lag roots β")?;
     if matrices.len() != ks.len() || matrices.is_empty() {
         return Err(RfaError::Invalid(format!("{} matrices for {} reduced frequencies", matrices.len(), ks.len())));
     }
@@ -328,7 +328,7 @@ pub fn roger_matrices_constrained(
             let k_c = *k_c;
             // The design rows at k_c: Re (row 0) and Im (row 1), evaluated like the table's rows.
             let at = |part: usize, c: usize| -> f64 {
-                let (re, im) = basis_at(k_c, &lags, c);
+                let (re, im) = basis_at(k_c, lags, c);
                 if part == 0 { re } else { im }
             };
             let c = Mat::from_fn(2, cols.len(), |r, c| at(r, cols[c]));

@@ -39,6 +39,13 @@ pub fn reference() -> String {
         part::<RawModes>("[analysis] kind = \"modes\""),
         part::<RawGust>("[analysis] kind = \"gust\""),
         part::<RawTurbulence>("[analysis.turbulence]"),
+        part::<RawAse>("[analysis] kind = \"aeroservoelastic\""),
+        part::<RawActuator>("[analysis.actuator]"),
+        part::<RawSensor>("[[analysis.sensors]]"),
+        part::<RawController>("[analysis.controller]"),
+        part::<RawPiDesign>("[analysis.controller.design]"),
+        part::<RawDigital>("[analysis.digital]"),
+        part::<RawSimulation>("[[analysis.simulations]]"),
     ];
     let mut out = String::new();
     out.push_str(

@@ -24,8 +24,9 @@ const SECTIONS: [&str; 3] = ["structure", "aero", "analysis"];
 const STRUCTURE_KINDS: [&str; 4] = ["matrices", "typical-section", "finite-element", "modal"];
 const AERO_KINDS: [&str; 6] =
     ["quasi-steady-derivatives", "quasi-steady-matrices", "rational", "theodorsen", "tabulated", "doublet-lattice"];
-const ANALYSIS_KINDS: [&str; 5] = ["flutter", "modes", "static-aeroelastic", "trim", "gust"];
+const ANALYSIS_KINDS: [&str; 6] = ["flutter", "modes", "static-aeroelastic", "trim", "gust", "aeroservoelastic"];
 
+mod ase;
 mod gust;
 mod splines;
 mod static_aeroelastic;
@@ -179,6 +180,9 @@ fn build(doc: &Spanned<DeTable<'_>>, base: &Path, path: &Path, d: &mut Diagnosti
     }
     if analysis_kind == Some("trim") {
         return trim::build_trim(d, base, path, raw_top?, sections);
+    }
+    if analysis_kind == Some("aeroservoelastic") {
+        return ase::build_ase(d, base, path, raw_top?, sections);
     }
     if analysis_kind == Some("gust") {
         return gust::build_gust(d, base, path, raw_top?, sections);
@@ -605,6 +609,23 @@ fn validate_structure(
     }
 }
 
+/// The section derivatives of a `quasi-steady-derivatives` section.
+fn derivatives(r: &RawDerivatives) -> SectionDerivatives {
+    SectionDerivatives {
+        chord: r.chord_m,
+        area: r.area_m2,
+        pitch_lever: r.pitch_lever_m,
+        cl_alpha: r.cl_alpha,
+        cm_alpha: r.cm_alpha,
+        cl_alpha_dot: r.cl_alpha_dot,
+        cm_alpha_dot: r.cm_alpha_dot,
+        cl_delta: r.cl_delta,
+        cm_delta: r.cm_delta,
+        cl_delta_dot: r.cl_delta_dot,
+        cm_delta_dot: r.cm_delta_dot,
+    }
+}
+
 fn validate_aero(
     d: &mut Diagnostics<'_>,
     base: &Path,
@@ -630,19 +651,7 @@ fn validate_aero(
             if !ok {
                 return None;
             }
-            let sd = SectionDerivatives {
-                chord: r.chord_m,
-                area: r.area_m2,
-                pitch_lever: r.pitch_lever_m,
-                cl_alpha: r.cl_alpha,
-                cm_alpha: r.cm_alpha,
-                cl_alpha_dot: r.cl_alpha_dot,
-                cm_alpha_dot: r.cm_alpha_dot,
-                cl_delta: r.cl_delta,
-                cm_delta: r.cm_delta,
-                cl_delta_dot: r.cl_delta_dot,
-                cm_delta_dot: r.cm_delta_dot,
-            };
+            let sd = derivatives(r);
             sd.model().map(|q| AeroModel::Rational(q.aero)).map_err(|e| d.at("aero", e.to_string())).ok()
         }
         RawAero::QsMatrices(r) => {

@@ -49,6 +49,93 @@ pub enum Loaded {
     Trim(Box<TrimCase>),
     /// Discrete gusts and continuous turbulence.
     Gust(Box<GustCase>),
+    /// An aeroservoelastic analysis: open and closed loops, margins, simulations.
+    Ase(Box<AseCase>),
+}
+
+/// An aeroservoelastic analysis (see `[analysis] kind = "aeroservoelastic"`).
+pub struct AseCase {
+    /// The case file.
+    pub path: PathBuf,
+    /// Its title.
+    pub title: String,
+    /// The plant: structure, aerodynamics with the control column, actuator, sensors.
+    pub model: collar_analysis::ase::AseModel,
+    /// Mach number, if given.
+    pub mach: Option<f64>,
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Sweep speeds, m/s (increasing).
+    pub speeds: Vec<f64>,
+    /// The control law.
+    pub controller: AseLaw,
+    /// Digital implementation: (sample time, delay) in s.
+    pub digital: Option<(f64, f64)>,
+    /// Speeds of the margins, as factors of the open-loop flutter speed.
+    pub margin_factors: Vec<f64>,
+    /// The simulations.
+    pub simulations: Vec<AseSimulation>,
+}
+
+/// PI gains (D_P, D_I), commands × sensors.
+pub type PiGains = (faer::Mat<f64>, faer::Mat<f64>);
+
+/// The control law of an aeroservoelastic case.
+pub enum AseLaw {
+    /// A fixed analog law (PI gains or a transfer function); the PI gains when given as such.
+    Fixed(Box<(collar_analysis::ase::Lti, Option<PiGains>)>),
+    /// A PI law to design.
+    Design(AseDesign),
+}
+
+/// The PI design settings (the targets come from the open-loop sweep at run time).
+pub struct AseDesign {
+    /// Stretch of the flutter branch's target.
+    pub flutter_speed_factor: f64,
+    /// Gain bounds.
+    pub bounds: Vec<[f64; 2]>,
+    /// Gain scales.
+    pub gain_scale: Vec<f64>,
+    /// Gain penalty.
+    pub gain_penalty: f64,
+    /// Required stable speed, m/s (None: the open-loop flutter speed).
+    pub required_speed: Option<f64>,
+    /// Genetic-algorithm options.
+    pub genetic: collar_analysis::optimize::GeneticOptions,
+}
+
+/// Which loop a simulation runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AseLoop {
+    /// No feedback.
+    Open,
+    /// The analog law.
+    Analog,
+    /// The digital law.
+    Digital,
+}
+
+impl AseLoop {
+    /// The case-file key.
+    pub fn key(self) -> &'static str {
+        match self {
+            AseLoop::Open => "open",
+            AseLoop::Analog => "analog",
+            AseLoop::Digital => "digital",
+        }
+    }
+}
+
+/// One time simulation.
+pub struct AseSimulation {
+    /// Name (and file stem).
+    pub name: String,
+    /// Speed: (value, whether it is a factor of the open-loop flutter speed).
+    pub speed: (f64, bool),
+    /// Which loop.
+    pub controller: AseLoop,
+    /// Integration options.
+    pub options: collar_analysis::ase::simulate::SimulationOptions,
 }
 
 /// A gust analysis (see `[analysis] kind = "gust"`).

@@ -876,3 +876,245 @@ fn twenty() -> f64 {
 fn two_thousand() -> usize {
     2000
 }
+
+/// `[analysis] kind = "aeroservoelastic"`: the pitch–plunge wing of a `matrices` or
+/// `typical-section` structure with `[aero] kind = "quasi-steady-derivatives"` (the control
+/// column from `cl_delta`, `cm_delta` and the rate derivatives), one control surface driven by
+/// a second-order actuator, sensors of the generalized coordinates and a control law (fixed
+/// gains, a transfer function, or a PI law designed by the genetic algorithm).
+///
+/// Runs the open- and closed-loop (analog, and digital if `[analysis.digital]`) root loci over
+/// the speed sweep with their flutter speeds, the loop-at-a-time gain and phase margins, and the
+/// time simulations. Writes `summary.json`, `vg-open.csv/.svg`, `vg-closed.csv/.svg` (and
+/// `vg-digital.csv/.svg`), `root-locus.svg`, and `<simulation>.csv/.svg` per simulation.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawAse {
+    /// Must be "aeroservoelastic".
+    #[allow(dead_code)] // read by the dispatcher in load.rs; kept for deny_unknown_fields and the reference
+    pub kind: String,
+    /// Mach number of the analysis (optional, for the record).
+    pub mach: Option<f64>,
+    /// The velocity sweep (`speed_m_s` swept, `density_kg_m3` or `altitude_m` fixed), as
+    /// `[analysis.sweep]` of a flutter case.
+    pub sweep: RawSweep,
+    /// The control-surface actuator, table `[analysis.actuator]`.
+    pub actuator: RawActuator,
+    /// The sensors, as `[[analysis.sensors]]` tables (the controller's inputs, in this order).
+    pub sensors: Vec<RawSensor>,
+    /// The control law, table `[analysis.controller]`.
+    pub controller: RawController,
+    /// A digital implementation of the law (Tustin), table `[analysis.digital]` (none if absent).
+    pub digital: Option<RawDigital>,
+    /// Speeds for the gain and phase margins, as factors of the open-loop flutter speed (default
+    /// [0.5, 0.9]; the simulations' speeds are added).
+    #[serde(default = "margin_factors")]
+    pub margin_speed_factors: Vec<f64>,
+    /// Time simulations, as `[[analysis.simulations]]` tables.
+    #[serde(default)]
+    pub simulations: Vec<RawSimulation>,
+}
+
+fn margin_factors() -> Vec<f64> {
+    vec![0.5, 0.9]
+}
+
+/// `[analysis.actuator]`: the second-order servo δ/c = ω²/(s² + 2ζω s + ω²) of the control
+/// surface (δ in rad, positive as C_Lδ is defined).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawActuator {
+    /// Name, for messages and outputs (default "flap").
+    #[serde(default = "flap")]
+    pub name: String,
+    /// Natural frequency ω_n in rad/s.
+    pub natural_frequency_rad_s: f64,
+    /// Damping ratio ζ (> 0).
+    pub damping_ratio: f64,
+    /// Position limit |δ| ≤ δ_max in rad (time simulation only; none if absent).
+    pub position_limit_rad: Option<f64>,
+    /// Rate limit |δ̇| ≤ δ̇_max in rad/s (time simulation only; none if absent).
+    pub rate_limit_rad_s: Option<f64>,
+    /// Inertial coupling M_qδ of the surface with the structure, one entry per generalized
+    /// coordinate (kg·m for a plunge in m and δ in rad; kg·m² for a pitch), default zero.
+    pub control_inertia_kg_m: Option<Vec<f64>>,
+}
+
+fn flap() -> String {
+    "flap".into()
+}
+
+/// What a sensor measures.
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawMeasure {
+    /// φ·q (m or rad).
+    Displacement,
+    /// φ·q̇ (m/s or rad/s).
+    Velocity,
+    /// φ·q̈ (m/s² or rad/s²).
+    Acceleration,
+}
+
+/// `[[analysis.sensors]]`: one sensor, y = φ·{q, q̇, q̈}.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSensor {
+    /// Name, for messages and outputs.
+    pub name: String,
+    /// The generalized coordinate it measures (one of the structure's coordinate names), or
+    /// give `row`.
+    pub coordinate: Option<String>,
+    /// The row φ, one entry per generalized coordinate, instead of `coordinate`.
+    pub row: Option<Vec<f64>>,
+    /// "displacement", "velocity" or "acceleration" (default "displacement").
+    #[serde(default = "displacement")]
+    pub measure: RawMeasure,
+}
+
+fn displacement() -> RawMeasure {
+    RawMeasure::Displacement
+}
+
+/// Kind of control law.
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawControllerKind {
+    /// Fixed PI gains c = (D_P + D_I/s) y.
+    Pi,
+    /// A single-input single-output transfer function c = N(s)/D(s) y.
+    TransferFunction,
+    /// A PI law designed by the genetic algorithm (`[analysis.controller.design]`).
+    PiDesign,
+}
+
+/// `[analysis.controller]`: the control law from the sensor outputs y to the actuator command c
+/// (rad), positive feedback c = K(s) y.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawController {
+    /// "pi", "transfer-function" or "pi-design".
+    pub kind: RawControllerKind,
+    /// `pi`: proportional gains D_P, commands × sensors (list of rows; rad per sensor unit).
+    pub proportional: Option<Vec<Vec<f64>>>,
+    /// `pi`: integral gains D_I, commands × sensors (list of rows; rad/s per sensor unit).
+    pub integral: Option<Vec<Vec<f64>>>,
+    /// `transfer-function`: numerator coefficients, descending powers of s (one sensor, one command).
+    pub numerator: Option<Vec<f64>>,
+    /// `transfer-function`: denominator coefficients, descending powers of s.
+    pub denominator: Option<Vec<f64>>,
+    /// `pi-design`: the design problem, table `[analysis.controller.design]`.
+    pub design: Option<RawPiDesign>,
+}
+
+/// `[analysis.controller.design]`: the PI flutter suppressor by a seeded genetic algorithm and a
+/// Nelder–Mead refinement. The cost is the weighted squared distance of the closed-loop damping
+/// of the structural branches from the targets over the sweep: the open-loop damping for every
+/// branch but the flutter branch, whose target is its open-loop damping stretched in speed,
+/// g(V / `flutter_speed_factor`); plus `gain_penalty` Σ (gain / `gain_scale`)². The gains are
+/// D_P row-major then D_I row-major (2 × commands × sensors).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawPiDesign {
+    /// Seed of the genetic algorithm (the design is reproducible from it).
+    #[serde(default)]
+    pub seed: u64,
+    /// Population size.
+    #[serde(default = "ga_population")]
+    pub population: usize,
+    /// Number of generations.
+    #[serde(default = "ga_generations")]
+    pub generations: u64,
+    /// Stretch of the flutter branch's target damping in speed (> 1: the target flutter speed
+    /// is this factor times the open-loop one).
+    pub flutter_speed_factor: f64,
+    /// [lower, upper] bound of each gain (same order as the gains).
+    pub gain_bounds: Vec<[f64; 2]>,
+    /// Scale of each gain in the penalty (default 1 each).
+    pub gain_scale: Option<Vec<f64>>,
+    /// Gain-size penalty λ (default 1e-6).
+    #[serde(default = "gain_penalty")]
+    pub gain_penalty: f64,
+    /// Every closed-loop root must be stable up to this speed in m/s (default: the open-loop
+    /// flutter speed).
+    pub required_speed_m_s: Option<f64>,
+}
+
+fn ga_population() -> usize {
+    40
+}
+fn ga_generations() -> u64 {
+    60
+}
+fn gain_penalty() -> f64 {
+    1e-6
+}
+
+/// `[analysis.digital]`: the law implemented digitally by the Tustin transform, sampled every
+/// `sample_time_s`, its command applied `delay_s` after the sample and held (zero-order hold).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawDigital {
+    /// Sample time T in s.
+    pub sample_time_s: f64,
+    /// Computational delay τ in s, 0 ≤ τ ≤ T (default 0).
+    #[serde(default)]
+    pub delay_s: f64,
+}
+
+/// Which loop a simulation runs.
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawLoop {
+    /// No feedback.
+    Open,
+    /// The analog law.
+    Analog,
+    /// The digital law (needs `[analysis.digital]`).
+    Digital,
+}
+
+/// Time integrator of a simulation.
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RawIntegrator {
+    /// Explicit Tsitouras 5(4), adaptive steps.
+    #[default]
+    Explicit,
+    /// L-stable TR-BDF2, adaptive steps (stiff systems).
+    Implicit,
+}
+
+/// `[[analysis.simulations]]`: a time simulation from initial conditions, with the actuator's
+/// limits. Writes `<name>.csv` and `<name>.svg`.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSimulation {
+    /// Name (letters, digits, `-`, `_`; also the output file names).
+    pub name: String,
+    /// Speed in m/s, or give `speed_factor`.
+    pub speed_m_s: Option<f64>,
+    /// Speed as a factor of the open-loop flutter speed.
+    pub speed_factor: Option<f64>,
+    /// Duration in s.
+    pub duration_s: f64,
+    /// Output interval in s (default 1e-3).
+    #[serde(default = "output_step")]
+    pub output_step_s: f64,
+    /// Initial generalized coordinates q(0), one per coordinate (m, rad; default zero).
+    pub initial_q: Option<Vec<f64>>,
+    /// Initial generalized velocities q̇(0) (m/s, rad/s; default zero).
+    pub initial_q_dot: Option<Vec<f64>>,
+    /// "open", "analog" or "digital".
+    pub controller: RawLoop,
+    /// "explicit" (default) or "implicit".
+    #[serde(default)]
+    pub integrator: RawIntegrator,
+    /// The run stops (diverged) when some |q| exceeds this, in the units of q (default 1).
+    #[serde(default = "one")]
+    pub divergence_bound: f64,
+}
+
+fn output_step() -> f64 {
+    1e-3
+}

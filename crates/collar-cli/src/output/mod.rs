@@ -1,5 +1,6 @@
 //! Results: `summary.json`, `vg.csv`, `vg.svg`; every file written atomically (temp + rename).
 
+pub mod ase;
 pub mod modes_svg;
 pub mod plot;
 pub mod rfa;
