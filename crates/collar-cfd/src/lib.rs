@@ -73,4 +73,6 @@ pub use flux::FluxScheme;
 pub use gas::{Cons, FreeStream, Gas, Prim};
 pub use gradient::GradientMethod;
 pub use limiter::Limiter;
-pub use solver::{Convergence, Discretization, EulerSolver, Order, RkScheme, TimeStepping};
+pub use solver::{
+    Convergence, Cycle, Discretization, EulerSolver, Multigrid, Order, ResidualSmoothing, RkScheme, TimeStepping,
+};

@@ -1,12 +1,13 @@
 //! A subsonic channel with a smooth bump: subsonic inflow (p₀, T₀), outflow (p), slip walls.
-//! The residual drops by six orders; mass is conserved between inlet and outlet.
+//! The residual drops by six orders (first order single grid, second order with multigrid);
+//! mass is conserved between inlet and outlet.
 mod common;
 
 use collar_cfd::flux::Roe;
 use collar_cfd::mms::{PlanarCells, planar_mesh};
 use collar_cfd::{
-    BcKind, BcMap, CfdError, Discretization, EulerSolver, FluxScheme, FreeStream, GradientMethod, Limiter, Order,
-    RkScheme, TimeStepping,
+    BcKind, BcMap, CfdError, Cycle, Discretization, EulerSolver, FluxScheme, FreeStream, GradientMethod, Limiter,
+    Multigrid, Order, RkScheme, TimeStepping,
 };
 use glam::DVec3;
 
@@ -77,17 +78,20 @@ fn channel_bump_far_field_jameson5_converges_six_orders() {
     assert!(mmax > 0.52 && mmax < 0.7, "{mmax}");
 }
 
-/// Second order converges slowly on this channel (≈ 0.999 per iteration after the transient:
-/// 3e-4 after 6000 iterations at 36 × 12, with or without a limiter, Jameson5 or RK4) — without
-/// implicit residual smoothing or multigrid it is too slow for the default test run.
+/// Second order on the same mesh: with the 2-D time step (no `front`/`back` faces) plain
+/// Jameson5 needs ≈ 3300 iterations at CFL 7 (`tests/acceleration.rs` and the
+/// `bump_acceleration` example compare the accelerations); a three-level W cycle needs ≈ 200.
 #[test]
-#[ignore]
-fn channel_bump_second_order_converges_six_orders_slow() {
+fn channel_bump_second_order_multigrid_converges_six_orders() {
     let fs = FreeStream::new(0.5, 0.0, 0.0, 1.4).unwrap();
     let bcs = channel_bcs(&fs, 0.5).with("xmin", BcKind::FarField).with("xmax", BcKind::FarField);
-    let mut s = EulerSolver::new(bump_channel(24, 8), fs, &bcs, Discretization::default()).unwrap();
-    let conv = run(&mut s, &TimeStepping::new(RkScheme::Jameson5, 2.5, 40_000, 1e-6));
-    assert!(conv.drop() <= 1e-6);
+    let mut s = EulerSolver::new(bump_channel(36, 12), fs, &bcs, Discretization::default()).unwrap();
+    let ts = TimeStepping::new(RkScheme::Jameson5, 2.5, 1000, 1e-6).with_multigrid(Multigrid::new(3, Cycle::W));
+    let conv = run(&mut s, &ts);
+    assert!(conv.drop() <= 1e-6 && conv.iterations < 400, "{} {}", conv.drop(), conv.iterations);
+    let inflow = s.patch_flux("xmin").unwrap()[0];
+    let outflow = s.patch_flux("xmax").unwrap()[0];
+    assert!(((inflow + outflow) / inflow).abs() < 1e-5, "{inflow} {outflow}");
 }
 
 #[test]

@@ -5,10 +5,12 @@
 //! face and cell arrays allocated once ([`residual`] explains the assembly, [`time`] the
 //! iterations).
 
+pub mod multigrid;
 pub mod residual;
+pub mod smoothing;
 pub mod time;
 
-use crate::bc::{Bc, BcMap};
+use crate::bc::{Bc, BcKind, BcMap};
 use crate::error::CfdError;
 use crate::flux::FluxScheme;
 use crate::gas::{Cons, FreeStream, Gas, Prim};
@@ -18,7 +20,9 @@ use collar_mesh::Mesh;
 use collar_mesh::geometry::{CellGeometry, FaceGeometry, cell_geometry, face_geometry};
 use glam::DVec3;
 
+pub use multigrid::{Cycle, Multigrid};
 pub use residual::ResidualParts;
+pub use smoothing::ResidualSmoothing;
 pub use time::{Convergence, RkScheme, TimeStepping};
 
 /// Spatial order of the convective fluxes.
@@ -85,6 +89,11 @@ pub(crate) struct Setup {
     pub eps2: Vec<f64>,
     /// Integrated source per cell (Σ over the cell), subtracted from the residual.
     pub source: Option<Vec<Cons>>,
+    /// Boundary faces left out of the time step (the `front`/`back` symmetry planes of an
+    /// extruded 2-D mesh).
+    pub dt_skip: Vec<bool>,
+    /// Face neighbours of every cell (residual smoothing).
+    pub adj: smoothing::Adjacency,
 }
 
 /// Scratch arrays of the residual, allocated once.
@@ -109,6 +118,7 @@ pub struct EulerSolver {
     pub(crate) setup: Setup,
     pub(crate) ws: Workspace,
     pub(crate) u: Vec<Cons>,
+    pub(crate) sw: time::StepWork,
 }
 
 impl EulerSolver {
@@ -145,6 +155,16 @@ impl EulerSolver {
                 face_patch[f - ni] = p;
             }
         }
+        let mut dt_skip = vec![false; mesh.n_faces() - ni];
+        for patch in mesh.patches() {
+            if (patch.name == "front" || patch.name == "back") && bcs.get(&patch.name) == Some(BcKind::Symmetry) {
+                for f in patch.faces() {
+                    dt_skip[f - ni] = true;
+                }
+            }
+        }
+        let adj =
+            smoothing::Adjacency::from_pairs(mesh.n_cells(), (0..ni).map(|f| (mesh.owner()[f], mesh.neighbour()[f])));
         let grad = GradientOperator::new(&mesh, &faces, &cells, disc.gradient);
         let k = match disc.limiter {
             Limiter::Venkatakrishnan { k } => k,
@@ -180,8 +200,10 @@ impl EulerSolver {
             grad,
             eps2,
             source: None,
+            dt_skip,
+            adj,
         };
-        Ok(EulerSolver { setup, ws, u })
+        Ok(EulerSolver { setup, ws, u, sw: Default::default() })
     }
 
     /// The mesh.

@@ -2,7 +2,13 @@
 //! Runge–Kutta.
 //!
 //! Δt_i = CFL · V_i / Σ_f (|ū·S_f| + c̄ |S_f|), with ū, c̄ from the mean of the two cells (the
-//! cell itself on boundary faces).
+//! cell itself on boundary faces). The `front`/`back` symmetry faces of an extruded 2-D mesh
+//! carry no wave and are left out of the sum (counting them made Δt ≈ 1.6× smaller on the bump
+//! channel).
+//!
+//! Accelerations: [`ResidualSmoothing`] (central implicit residual smoothing of the stage
+//! increments, [`super::smoothing`]) and [`Multigrid`] (agglomeration FAS multigrid,
+//! [`super::multigrid`]).
 //!
 //! - [`RkScheme::Jameson5`]: Jameson's hybrid five-stage scheme (Jameson, Schmidt & Turkel
 //!   1981; Jameson 1985): U⁽ᵏ⁾ = U⁽⁰⁾ − α_k Δt/V (Q(U⁽ᵏ⁻¹⁾) + D_k), α = (1/4, 1/6, 3/8, 1/2, 1),
@@ -14,8 +20,10 @@
 //! ‖R_ρ/V‖₂ = √(Σ_i (R_ρ,i/V_i)² / N), of the state at the start of each iteration.
 
 use super::EulerSolver;
+use super::multigrid::{Cycle, Hierarchy, Level, Multigrid, prolong, restrict};
+use super::smoothing::{ResidualSmoothing, smooth_in_place};
 use crate::error::CfdError;
-use crate::gas::{Cons, is_physical};
+use crate::gas::{Cons, Prim, is_physical};
 use rayon::prelude::*;
 
 /// The multistage scheme.
@@ -47,6 +55,11 @@ pub struct TimeStepping {
     pub cfl_reduction: Option<f64>,
     /// The most CFL reductions in one run.
     pub max_reductions: usize,
+    /// Implicit residual smoothing of the stage increments (`None`: off).
+    pub smoothing: Option<ResidualSmoothing>,
+    /// Agglomeration multigrid (`None`: single grid). One multigrid cycle counts as one
+    /// iteration.
+    pub multigrid: Option<Multigrid>,
 }
 
 impl Default for TimeStepping {
@@ -60,6 +73,8 @@ impl Default for TimeStepping {
             absolute_tolerance: 1e-14,
             cfl_reduction: None,
             max_reductions: 10,
+            smoothing: None,
+            multigrid: None,
         }
     }
 }
@@ -70,7 +85,25 @@ impl TimeStepping {
         TimeStepping { scheme, cfl, max_iterations, tolerance, ..TimeStepping::default() }
     }
 
+    /// These controls with implicit residual smoothing.
+    pub fn with_smoothing(mut self, smoothing: ResidualSmoothing) -> Self {
+        self.smoothing = Some(smoothing);
+        self
+    }
+
+    /// These controls with agglomeration multigrid.
+    pub fn with_multigrid(mut self, multigrid: Multigrid) -> Self {
+        self.multigrid = Some(multigrid);
+        self
+    }
+
     fn validate(&self) -> Result<(), CfdError> {
+        if let Some(sm) = &self.smoothing {
+            sm.validate()?;
+        }
+        if let Some(mg) = &self.multigrid {
+            mg.validate()?;
+        }
         if !(self.cfl.is_finite() && self.cfl > 0.0) {
             return Err(CfdError::Input { name: "cfl", value: self.cfl, reason: "must be finite and > 0" });
         }
@@ -102,6 +135,11 @@ pub struct Convergence {
     pub history: Vec<f64>,
     /// The CFL number in use at the end (lower than requested after reductions).
     pub cfl: f64,
+    /// Work in fine-grid residual evaluations: one per stage on the fine grid, N_l/N_0 per
+    /// stage on a coarse level (its first-order residual is cheaper still).
+    pub residual_evaluations: f64,
+    /// Wall-clock time of the run in s.
+    pub wall_s: f64,
 }
 
 impl Convergence {
@@ -111,8 +149,54 @@ impl Convergence {
     }
 }
 
-const JAMESON_ALPHA: [f64; 5] = [0.25, 1.0 / 6.0, 0.375, 0.5, 1.0];
+pub(crate) const JAMESON_ALPHA: [f64; 5] = [0.25, 1.0 / 6.0, 0.375, 0.5, 1.0];
 const JAMESON_BETA: [f64; 5] = [1.0, 0.0, 0.56, 0.0, 0.44];
+
+/// Arrays of the iterations, allocated once per solver.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StepWork {
+    u0: Vec<Cons>,
+    cur: Vec<Cons>,
+    q: Vec<Cons>,
+    dnew: Vec<Cons>,
+    d: Vec<Cons>,
+    /// Residual of the state at the start of the last iteration.
+    r0: Vec<Cons>,
+    inc: Vec<Cons>,
+    acc: Vec<Cons>,
+    tmp: Vec<Cons>,
+    /// Δt/V per cell.
+    dt: Vec<f64>,
+    prim: Vec<Prim>,
+    /// State at the start of a multigrid cycle (restored on failure).
+    saved: Vec<Cons>,
+}
+
+impl StepWork {
+    fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.u0,
+            &mut self.cur,
+            &mut self.q,
+            &mut self.dnew,
+            &mut self.d,
+            &mut self.r0,
+            &mut self.inc,
+            &mut self.acc,
+            &mut self.tmp,
+            &mut self.saved,
+        ] {
+            v.resize(n, [0.0; 5]);
+        }
+        self.dt.resize(n, 0.0);
+        self.prim.resize(n, [0.0; 5]);
+    }
+}
+
+#[inline]
+fn add(a: &Cons, b: &Cons) -> Cons {
+    std::array::from_fn(|k| a[k] + b[k])
+}
 
 impl EulerSolver {
     /// ‖R_ρ/V‖₂ of the current state.
@@ -128,32 +212,32 @@ impl EulerSolver {
         (s / r.len() as f64).sqrt()
     }
 
-    /// Local time steps Δt_i / V_i for the CFL number `cfl`.
-    fn time_steps(&mut self, cfl: f64) -> Vec<f64> {
+    /// Local time steps Δt_i / V_i for the CFL number `cfl` into `sw.dt`.
+    fn time_steps(&self, sw: &mut StepWork, cfl: f64) {
         let s = &self.setup;
         let mesh = &s.mesh;
         let (own, nei) = (mesh.owner(), mesh.neighbour());
         let ni = mesh.n_internal_faces();
         let gas = s.gas;
-        let prim: Vec<_> = self.u.par_iter().map(|c| gas.prim(c)).collect();
-        (0..mesh.n_cells())
-            .into_par_iter()
-            .map(|c| {
-                let mut lam = 0.0;
-                for &f in mesh.cell_faces(c) {
-                    let sv = s.faces.area_vectors[f];
-                    let w = if f < ni {
-                        let k = if own[f] == c { nei[f] } else { own[f] };
-                        std::array::from_fn(|q| 0.5 * (prim[c][q] + prim[k][q]))
-                    } else {
-                        prim[c]
-                    };
-                    let un = (w[1] * sv.x + w[2] * sv.y + w[3] * sv.z).abs();
-                    lam += un + gas.sound_speed(&w) * sv.length();
-                }
-                cfl / lam
-            })
-            .collect()
+        sw.prim.par_iter_mut().zip(&self.u).for_each(|(w, c)| *w = gas.prim(c));
+        let prim = &sw.prim;
+        sw.dt.par_iter_mut().enumerate().for_each(|(c, dt)| {
+            let mut lam = 0.0;
+            for &f in mesh.cell_faces(c) {
+                let sv = s.faces.area_vectors[f];
+                let w = if f < ni {
+                    let k = if own[f] == c { nei[f] } else { own[f] };
+                    std::array::from_fn(|q| 0.5 * (prim[c][q] + prim[k][q]))
+                } else if s.dt_skip[f - ni] {
+                    continue;
+                } else {
+                    prim[c]
+                };
+                let un = (w[1] * sv.x + w[2] * sv.y + w[3] * sv.z).abs();
+                lam += un + gas.sound_speed(&w) * sv.length();
+            }
+            *dt = cfl / lam;
+        });
     }
 
     /// First cell (lowest index) whose state is not physical.
@@ -174,84 +258,263 @@ impl EulerSolver {
         }
     }
 
-    /// One multistage iteration from the current state with time steps `dt` (Δt/V); returns
-    /// the residual of the initial state. The state is updated only if every stage is physical.
-    fn step(&mut self, dt: &[f64], scheme: RkScheme, iteration: usize) -> Result<Vec<Cons>, CfdError> {
-        let n = self.u.len();
-        let u0 = self.u.clone();
-        let mut q = vec![[0.0; 5]; n];
-        let mut dnew = vec![[0.0; 5]; n];
-        let mut d = vec![[0.0; 5]; n];
-        let mut cur = u0.clone();
-        let mut r0 = Vec::new();
+    /// The stage increment Δt/V · R into `sw.inc`, smoothed when asked.
+    fn increment(&self, sw: &mut StepWork, smoothing: Option<&ResidualSmoothing>) {
+        let StepWork { q, d, dt, inc, .. } = sw;
+        inc.par_iter_mut()
+            .zip(q.par_iter())
+            .zip(d.par_iter())
+            .zip(dt.par_iter())
+            .for_each(|(((x, q), d), dt)| *x = std::array::from_fn(|m| dt * (q[m] + d[m])));
+        if let Some(sm) = smoothing {
+            smooth_in_place(&self.setup.adj, sm, &mut sw.inc, &mut sw.tmp);
+        }
+    }
+
+    /// One multistage iteration from the current state with the time steps in `sw.dt`; leaves
+    /// the residual of the initial state in `sw.r0`. The state is updated only if every stage
+    /// is physical. Returns the residual evaluations done.
+    fn step(
+        &mut self,
+        sw: &mut StepWork,
+        scheme: RkScheme,
+        smoothing: Option<&ResidualSmoothing>,
+        iteration: usize,
+    ) -> Result<f64, CfdError> {
+        sw.u0.copy_from_slice(&self.u);
+        sw.cur.copy_from_slice(&self.u);
         match scheme {
             RkScheme::Jameson5 => {
                 for k in 0..5 {
                     let beta = JAMESON_BETA[k];
                     if beta > 0.0 {
-                        self.setup.evaluate(&mut self.ws, &cur, &mut q, Some(&mut dnew));
+                        self.setup.evaluate(&mut self.ws, &sw.cur, &mut sw.q, Some(&mut sw.dnew));
                         if k == 0 {
-                            d.clone_from(&dnew);
+                            sw.d.copy_from_slice(&sw.dnew);
                         } else {
-                            d.par_iter_mut()
-                                .zip(&dnew)
+                            sw.d.par_iter_mut()
+                                .zip(&sw.dnew)
                                 .for_each(|(a, b)| *a = std::array::from_fn(|m| beta * b[m] + (1.0 - beta) * a[m]));
                         }
                     } else {
-                        self.setup.evaluate(&mut self.ws, &cur, &mut q, None);
+                        self.setup.evaluate(&mut self.ws, &sw.cur, &mut sw.q, None);
                     }
                     if k == 0 {
-                        r0 = q.iter().zip(&d).map(|(a, b)| std::array::from_fn(|m| a[m] + b[m])).collect();
+                        let StepWork { r0, q, d, .. } = sw;
+                        r0.par_iter_mut().zip(q.par_iter()).zip(d.par_iter()).for_each(|((r, q), d)| *r = add(q, d));
                     }
+                    self.increment(sw, smoothing);
                     let a = JAMESON_ALPHA[k];
+                    let StepWork { cur, u0, inc, .. } = sw;
                     cur.par_iter_mut()
-                        .enumerate()
-                        .for_each(|(c, x)| *x = std::array::from_fn(|m| u0[c][m] - a * dt[c] * (q[c][m] + d[c][m])));
-                    self.check_state(&cur, iteration)?;
+                        .zip(u0.par_iter())
+                        .zip(inc.par_iter())
+                        .for_each(|((x, x0), d)| *x = std::array::from_fn(|m| x0[m] - a * d[m]));
+                    self.check_state(&sw.cur, iteration)?;
                 }
+                std::mem::swap(&mut self.u, &mut sw.cur);
+                Ok(5.0)
             }
             RkScheme::Rk4 => {
-                let mut acc = vec![[0.0; 5]; n];
+                sw.acc.iter_mut().for_each(|x| *x = [0.0; 5]);
                 for (k, (a, w)) in [(0.5, 1.0), (0.5, 2.0), (1.0, 2.0), (0.0, 1.0)].into_iter().enumerate() {
-                    let r = self.residual(&cur);
+                    self.setup.evaluate(&mut self.ws, &sw.cur, &mut sw.q, Some(&mut sw.d));
                     if k == 0 {
-                        r0 = r.clone();
+                        let StepWork { r0, q, d, .. } = sw;
+                        r0.par_iter_mut().zip(q.par_iter()).zip(d.par_iter()).for_each(|((r, q), d)| *r = add(q, d));
                     }
-                    acc.par_iter_mut().zip(&r).for_each(|(s, r)| *s = std::array::from_fn(|m| s[m] + w * r[m]));
+                    self.increment(sw, smoothing);
+                    let StepWork { cur, u0, inc, acc, .. } = sw;
+                    acc.par_iter_mut()
+                        .zip(inc.par_iter())
+                        .for_each(|(s, r)| *s = std::array::from_fn(|m| s[m] + w * r[m]));
                     if k < 3 {
                         cur.par_iter_mut()
-                            .enumerate()
-                            .for_each(|(c, x)| *x = std::array::from_fn(|m| u0[c][m] - a * dt[c] * r[c][m]));
+                            .zip(u0.par_iter())
+                            .zip(inc.par_iter())
+                            .for_each(|((x, x0), d)| *x = std::array::from_fn(|m| x0[m] - a * d[m]));
                     } else {
                         cur.par_iter_mut()
-                            .enumerate()
-                            .for_each(|(c, x)| *x = std::array::from_fn(|m| u0[c][m] - dt[c] / 6.0 * acc[c][m]));
+                            .zip(u0.par_iter())
+                            .zip(acc.par_iter())
+                            .for_each(|((x, x0), s)| *x = std::array::from_fn(|m| x0[m] - s[m] / 6.0));
                     }
-                    self.check_state(&cur, iteration)?;
+                    self.check_state(&sw.cur, iteration)?;
                 }
+                std::mem::swap(&mut self.u, &mut sw.cur);
+                Ok(4.0)
             }
         }
-        self.u = cur;
-        Ok(r0)
+    }
+
+    /// One FAS cycle from the mesh (see [`super::multigrid`]); leaves the residual of the
+    /// initial state in `sw.r0` and returns the work done.
+    fn mg_cycle(
+        &mut self,
+        sw: &mut StepWork,
+        h: &mut Hierarchy,
+        ts: &TimeStepping,
+        mg: &Multigrid,
+        cfl: f64,
+        iteration: usize,
+    ) -> Result<f64, CfdError> {
+        let sm = ts.smoothing.as_ref();
+        let mut work = 0.0;
+        let r_start = std::mem::take(&mut sw.saved);
+        let mut r_start = r_start;
+        for k in 0..mg.pre_smoothing {
+            self.time_steps(sw, cfl);
+            work += self.step(sw, ts.scheme, sm, iteration)?;
+            if k == 0 {
+                r_start.copy_from_slice(&sw.r0);
+            }
+        }
+        if !h.levels.is_empty() {
+            // The residual of the smoothed state, restricted.
+            self.setup.evaluate(&mut self.ws, &self.u, &mut sw.q, Some(&mut sw.d));
+            work += 1.0;
+            let StepWork { q, d, inc, .. } = sw;
+            inc.par_iter_mut().zip(q.par_iter()).zip(d.par_iter()).for_each(|((r, q), d)| *r = add(q, d));
+            let (first, _) = h.levels.split_at_mut(1);
+            restrict(&mut first[0], &self.setup.cells.volumes, &self.u, &sw.inc);
+            work += self.coarse_cycle(&mut h.levels, 0, h.n_fine, ts, mg, cfl, iteration)?;
+            // The injected correction, smoothed like the increments when smoothing is on.
+            let lv = &h.levels[0];
+            sw.inc
+                .par_iter_mut()
+                .zip(&lv.parent)
+                .for_each(|(x, &p)| *x = std::array::from_fn(|k| lv.u[p][k] - lv.u_start[p][k]));
+            if let Some(sm) = sm.filter(|_| mg.smooth_corrections) {
+                smooth_in_place(&self.setup.adj, sm, &mut sw.inc, &mut sw.tmp);
+            }
+            self.u.par_iter_mut().zip(&sw.inc).for_each(|(x, d)| *x = add(x, d));
+            self.check_state(&self.u, iteration)?;
+        }
+        for _ in 0..mg.post_smoothing {
+            self.time_steps(sw, cfl);
+            work += self.step(sw, ts.scheme, sm, iteration)?;
+        }
+        sw.r0.copy_from_slice(&r_start);
+        sw.saved = r_start;
+        Ok(work)
+    }
+
+    /// Cycles on coarse level `l` (index into `levels`) whose restricted state and summed
+    /// residual were just set: forms the forcing, smooths, recurses, prolongs.
+    #[allow(clippy::too_many_arguments)]
+    fn coarse_cycle(
+        &self,
+        levels: &mut [Level],
+        l: usize,
+        n_fine: usize,
+        ts: &TimeStepping,
+        mg: &Multigrid,
+        cfl: f64,
+        iteration: usize,
+    ) -> Result<f64, CfdError> {
+        let sm = ts.smoothing.as_ref();
+        let s = &self.setup;
+        let cfl = cfl * mg.coarse_cfl_factor;
+        let ratio = levels[l].graph.n as f64 / n_fine as f64;
+        let mut work = 0.0;
+        {
+            // P = Σ R_fine − R_coarse(u_coarse).
+            let lv = &mut levels[l];
+            lv.u_start.clone_from(&lv.u);
+            s.coarse_residual(lv, false);
+            let Level { forcing, r, .. } = lv;
+            forcing.par_iter_mut().zip(r.par_iter()).for_each(|(f, r)| *f = std::array::from_fn(|k| f[k] - r[k]));
+            work += ratio;
+        }
+        let last = l + 1 == levels.len();
+        let visits = if last {
+            0
+        } else if mg.cycle == Cycle::W {
+            2
+        } else {
+            1
+        };
+        for _ in 0..mg.coarse_smoothing {
+            s.coarse_smooth(&mut levels[l], cfl, sm, iteration)?;
+            work += 5.0 * ratio;
+        }
+        for v in 0..visits {
+            if v > 0 {
+                s.coarse_smooth(&mut levels[l], cfl, sm, iteration)?;
+                work += 5.0 * ratio;
+            }
+            s.coarse_residual(&mut levels[l], true);
+            work += ratio;
+            let (fine, coarse) = levels.split_at_mut(l + 1);
+            let f = &fine[l];
+            restrict(&mut coarse[0], &f.graph.volume, &f.u, &f.r);
+            work += self.coarse_cycle(levels, l + 1, n_fine, ts, mg, cfl / mg.coarse_cfl_factor, iteration)?;
+            let (fine, coarse) = levels.split_at_mut(l + 1);
+            prolong(&coarse[0], &mut fine[l].u);
+            s.check_level(&fine[l], iteration)?;
+        }
+        for _ in 0..mg.coarse_post_smoothing {
+            s.coarse_smooth(&mut levels[l], cfl, sm, iteration)?;
+            work += 5.0 * ratio;
+        }
+        Ok(work)
+    }
+
+    /// The multigrid levels' cell counts (the mesh first) that `multigrid` would use.
+    pub fn multigrid_sizes(&self, multigrid: &Multigrid) -> Vec<usize> {
+        Hierarchy::new(&self.setup, multigrid.levels).sizes()
     }
 
     /// Marches to steady state. Returns the convergence history when the density residual
     /// dropped by `tolerance` (or below `absolute_tolerance`); otherwise
     /// [`CfdError::NotConverged`] with the history, or [`CfdError::NonPhysical`] naming the
     /// iteration, cell and centroid (after the allowed CFL reductions). Invalid controls and an
-    /// unphysical initial state are errors before the first iteration.
+    /// unphysical initial state are errors before the first iteration. With multigrid one
+    /// iteration is one cycle and the history holds the residual at the start of each cycle.
     pub fn solve(&mut self, ts: &TimeStepping) -> Result<Convergence, CfdError> {
         ts.validate()?;
         self.check_state(&self.u.clone(), 0)?;
+        let start = std::time::Instant::now();
+        let mut sw = std::mem::take(&mut self.sw);
+        sw.resize(self.u.len());
+        let mut hierarchy = ts.multigrid.map(|mg| Hierarchy::new(&self.setup, mg.levels));
+        let result = self.iterate(ts, &mut sw, hierarchy.as_mut(), start);
+        self.sw = sw;
+        result
+    }
+
+    fn iterate(
+        &mut self,
+        ts: &TimeStepping,
+        sw: &mut StepWork,
+        mut hierarchy: Option<&mut Hierarchy>,
+        start: std::time::Instant,
+    ) -> Result<Convergence, CfdError> {
         let mut cfl = ts.cfl;
         let mut reductions = 0;
         let mut history = Vec::with_capacity(ts.max_iterations.min(100_000) + 1);
+        let mut work = 0.0;
         let mut it = 0;
+        let mut backup = Vec::new();
         while it < ts.max_iterations {
-            let dt = self.time_steps(cfl);
-            match self.step(&dt, ts.scheme, it) {
-                Ok(r0) => {
-                    let res = self.norm(&r0);
+            let outcome = match (&mut hierarchy, &ts.multigrid) {
+                (Some(h), Some(mg)) => {
+                    backup.clone_from(&self.u);
+                    let r = self.mg_cycle(sw, h, ts, mg, cfl, it);
+                    if r.is_err() {
+                        std::mem::swap(&mut self.u, &mut backup);
+                    }
+                    r
+                }
+                _ => {
+                    self.time_steps(sw, cfl);
+                    self.step(sw, ts.scheme, ts.smoothing.as_ref(), it)
+                }
+            };
+            match outcome {
+                Ok(w) => {
+                    work += w;
+                    let res = self.norm(&sw.r0);
                     if !res.is_finite() {
                         return Err(self.check_state(&self.u.clone(), it).err().unwrap_or(CfdError::NonPhysical {
                             iteration: it,
@@ -263,7 +526,8 @@ impl EulerSolver {
                     }
                     history.push(res);
                     if res <= ts.absolute_tolerance || res <= ts.tolerance * history[0] {
-                        return Ok(Convergence { iterations: it, history, cfl });
+                        let wall_s = start.elapsed().as_secs_f64();
+                        return Ok(Convergence { iterations: it, history, cfl, residual_evaluations: work, wall_s });
                     }
                     it += 1;
                 }
@@ -277,10 +541,12 @@ impl EulerSolver {
             }
         }
         let res = self.density_residual();
+        work += 1.0;
         history.push(res);
         let drop = res / history[0];
         if res <= ts.absolute_tolerance || drop <= ts.tolerance {
-            return Ok(Convergence { iterations: it, history, cfl });
+            let wall_s = start.elapsed().as_secs_f64();
+            return Ok(Convergence { iterations: it, history, cfl, residual_evaluations: work, wall_s });
         }
         Err(CfdError::NotConverged { iterations: it, drop, tolerance: ts.tolerance, history })
     }

@@ -1,0 +1,529 @@
+//! Agglomeration multigrid: the full-approximation scheme (FAS) on coarse levels built by
+//! agglomerating neighbouring cells.
+//!
+//! **Levels.** Level 0 is the mesh. Level l + 1 is made from level l by greedy, face-based
+//! agglomeration with isotropic seeds: a seed (the next cell of an advancing front, starting at
+//! cell 0) takes every still free face neighbour; cells left without a free neighbour join
+//! their smallest neighbouring agglomerate. That coarsens a quadrilateral layer about 4:1 and
+//! a hexahedral mesh about 7:1. A coarse cell's volume and centroid are the sum and the
+//! volume-weighted mean of its children's; a coarse face between two agglomerates carries the
+//! sum of the area vectors of the fine faces between them (so Σ_f S_f = 0 stays exact and the
+//! free stream is preserved); boundary faces are kept one by one with their boundary
+//! condition and exterior state.
+//!
+//! **Coarse operator.** First order: the discretization's upwind flux (Roe for JST) of the two
+//! cell states on every coarse face; the boundary state of the cell state on boundary faces.
+//!
+//! **FAS cycle** on level l with forcing P_l (P_0 = 0), solving R_l(u_l) + P_l = 0:
+//! smooth ν₁ times; restrict the solution by volume-weighted averaging,
+//! u_{l+1} = Σ V u / Σ V, and the residual by summation (residuals are integrals);
+//! P_{l+1} = Σ_children (R_l(u_l) + P_l) − R_{l+1}(u_{l+1}); cycle on level l + 1 (once for a
+//! V cycle, twice for a W cycle); prolong the correction by injection,
+//! u_l += u_{l+1} − u_{l+1}⁽⁰⁾ on every child; smooth ν₂ times. The smoother on every level is
+//! the multistage scheme with local time steps (and residual smoothing when enabled): the
+//! second-order scheme on the mesh, a five-stage scheme with the full first-order residual on
+//! the coarse levels.
+//!
+//! Sources: D. J. Mavriplis, V. Venkatakrishnan, Agglomeration multigrid for two-dimensional
+//! viscous flows, Comput. Fluids 24 (1995) 553–570; A. Brandt, Multi-level adaptive solutions to
+//! boundary-value problems, Math. Comp. 31 (1977) 333–390 (FAS); Blazek, §9.3.
+
+use super::smoothing::{Adjacency, ResidualSmoothing, smooth_in_place};
+use super::{Setup, time::JAMESON_ALPHA};
+use crate::bc::boundary_state;
+use crate::error::CfdError;
+use crate::flux::{FluxScheme, Roe};
+use crate::gas::{Cons, Prim, is_physical};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// The shape of a multigrid cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Cycle {
+    /// One coarse-grid correction per level.
+    #[default]
+    V,
+    /// Two coarse-grid corrections per level.
+    W,
+}
+
+/// Controls of agglomeration multigrid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Multigrid {
+    /// Number of levels, the mesh included (2–6).
+    pub levels: usize,
+    /// V or W cycle.
+    pub cycle: Cycle,
+    /// Multistage iterations on the mesh before the restriction (≥ 1).
+    pub pre_smoothing: usize,
+    /// Multistage iterations on the mesh after the prolongation.
+    pub post_smoothing: usize,
+    /// Multistage iterations on each coarse level before going coarser (on the coarsest: all of
+    /// its iterations) (≥ 1).
+    pub coarse_smoothing: usize,
+    /// Multistage iterations on each coarse level after its prolongation.
+    pub coarse_post_smoothing: usize,
+    /// CFL number on the coarse levels relative to the mesh's (in (0, 1]).
+    pub coarse_cfl_factor: f64,
+    /// With residual smoothing on: smooth the injected correction on the mesh with the same
+    /// operator before adding it.
+    pub smooth_corrections: bool,
+}
+
+impl Default for Multigrid {
+    /// 3 levels, V cycle, 1 pre-smoothing and no post-smoothing iteration on every level, the
+    /// mesh's CFL number on the coarse levels.
+    fn default() -> Self {
+        Multigrid {
+            levels: 3,
+            cycle: Cycle::V,
+            pre_smoothing: 1,
+            post_smoothing: 0,
+            coarse_smoothing: 1,
+            coarse_post_smoothing: 0,
+            coarse_cfl_factor: 1.0,
+            smooth_corrections: false,
+        }
+    }
+}
+
+impl Multigrid {
+    /// The default controls with `levels` levels and cycle `cycle`.
+    pub fn new(levels: usize, cycle: Cycle) -> Self {
+        Multigrid { levels, cycle, ..Multigrid::default() }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), CfdError> {
+        if !(2..=6).contains(&self.levels) {
+            return Err(CfdError::Input {
+                name: "multigrid_levels", value: self.levels as f64, reason: "must be 2–6"
+            });
+        }
+        if self.pre_smoothing == 0 {
+            return Err(CfdError::Input { name: "pre_smoothing", value: 0.0, reason: "must be ≥ 1" });
+        }
+        if self.coarse_smoothing == 0 {
+            return Err(CfdError::Input { name: "coarse_smoothing", value: 0.0, reason: "must be ≥ 1" });
+        }
+        if !(self.coarse_cfl_factor > 0.0 && self.coarse_cfl_factor <= 1.0) {
+            return Err(CfdError::Input {
+                name: "coarse_cfl_factor",
+                value: self.coarse_cfl_factor,
+                reason: "must be in (0, 1]",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The finite-volume graph of one level.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Graph {
+    pub n: usize,
+    pub volume: Vec<f64>,
+    pub centroid: Vec<DVec3>,
+    /// Internal faces (i, j, S from i to j).
+    pub faces: Vec<(usize, usize, DVec3)>,
+    /// Σ |S| of the mesh faces making up each internal face (for the spectral radius).
+    pub areas: Vec<f64>,
+    /// Boundary faces (cell, boundary-face index of the mesh, S outward).
+    pub bfaces: Vec<(usize, usize, DVec3)>,
+    /// Per cell, its faces: index into `faces` then `bfaces` (offset by `faces.len()`) and sign.
+    pub cell_face_offsets: Vec<usize>,
+    pub cell_faces: Vec<(usize, f64)>,
+    pub adj: Adjacency,
+}
+
+impl Graph {
+    fn finish(mut self) -> Graph {
+        let nf = self.faces.len();
+        let mut count = vec![0usize; self.n + 1];
+        for &(i, j, _) in &self.faces {
+            count[i + 1] += 1;
+            count[j + 1] += 1;
+        }
+        for &(i, _, _) in &self.bfaces {
+            count[i + 1] += 1;
+        }
+        for k in 0..self.n {
+            count[k + 1] += count[k];
+        }
+        let mut fill = count.clone();
+        let mut cf = vec![(0, 0.0); count[self.n]];
+        for (e, &(i, j, _)) in self.faces.iter().enumerate() {
+            cf[fill[i]] = (e, 1.0);
+            fill[i] += 1;
+            cf[fill[j]] = (e, -1.0);
+            fill[j] += 1;
+        }
+        for (e, &(i, _, _)) in self.bfaces.iter().enumerate() {
+            cf[fill[i]] = (nf + e, 1.0);
+            fill[i] += 1;
+        }
+        self.cell_face_offsets = count;
+        self.cell_faces = cf;
+        self.adj = Adjacency::from_pairs(self.n, self.faces.iter().map(|f| (f.0, f.1)));
+        self
+    }
+
+    /// The graph of the mesh.
+    pub fn of_mesh(setup: &Setup) -> Graph {
+        let mesh = &setup.mesh;
+        let ni = mesh.n_internal_faces();
+        let (own, nei) = (mesh.owner(), mesh.neighbour());
+        let s = &setup.faces.area_vectors;
+        Graph {
+            n: mesh.n_cells(),
+            volume: setup.cells.volumes.clone(),
+            centroid: setup.cells.centroids.clone(),
+            faces: (0..ni).map(|f| (own[f], nei[f], s[f])).collect(),
+            areas: (0..ni).map(|f| s[f].length()).collect(),
+            bfaces: (ni..mesh.n_faces()).map(|f| (own[f], f - ni, s[f])).collect(),
+            ..Graph::default()
+        }
+        .finish()
+    }
+
+    /// Greedy face-based agglomeration: the parent of every cell and the number of agglomerates.
+    /// The next seed is the free cell with the most agglomerated neighbours (first come first
+    /// served among equals), which keeps the agglomerates compact and the front smooth.
+    pub fn agglomerate(&self) -> (Vec<usize>, usize) {
+        const FREE: usize = usize::MAX;
+        let mut parent = vec![FREE; self.n];
+        let mut size: Vec<usize> = Vec::new();
+        // Buckets by the number of agglomerated neighbours; stale entries are skipped.
+        let mut taken = vec![0usize; self.n];
+        let mut buckets: Vec<std::collections::VecDeque<usize>> = Vec::new();
+        let mut scan = 0;
+        loop {
+            let mut seed = None;
+            for k in (0..buckets.len()).rev() {
+                while let Some(c) = buckets[k].pop_front() {
+                    if parent[c] == FREE && taken[c] == k {
+                        seed = Some(c);
+                        break;
+                    }
+                }
+                if seed.is_some() {
+                    break;
+                }
+            }
+            if seed.is_none() {
+                while scan < self.n && parent[scan] != FREE {
+                    scan += 1;
+                }
+                seed = (scan < self.n).then_some(scan);
+            }
+            let Some(seed) = seed else { break };
+            let free: Vec<usize> =
+                self.adj.of(seed).iter().copied().filter(|&j| parent[j] == FREE && j != seed).collect();
+            let members = if free.is_empty()
+                && let Some(&best) =
+                    self.adj.of(seed).iter().filter(|&&j| parent[j] != FREE).min_by_key(|&&j| size[parent[j]])
+            {
+                parent[seed] = parent[best];
+                size[parent[best]] += 1;
+                vec![seed]
+            } else {
+                let id = size.len();
+                parent[seed] = id;
+                let mut members = vec![seed];
+                for j in free {
+                    if parent[j] == FREE {
+                        parent[j] = id;
+                        members.push(j);
+                    }
+                }
+                size.push(members.len());
+                members
+            };
+            for &m in &members {
+                for &j in self.adj.of(m) {
+                    if parent[j] == FREE {
+                        taken[j] += 1;
+                        if buckets.len() <= taken[j] {
+                            buckets.resize_with(taken[j] + 1, Default::default);
+                        }
+                        buckets[taken[j]].push_back(j);
+                    }
+                }
+            }
+        }
+        (parent, size.len())
+    }
+
+    /// The coarse graph of the agglomeration `parent` into `nc` cells.
+    pub fn coarsen(&self, parent: &[usize], nc: usize) -> Graph {
+        let mut volume = vec![0.0; nc];
+        let mut moment = vec![DVec3::ZERO; nc];
+        for c in 0..self.n {
+            volume[parent[c]] += self.volume[c];
+            moment[parent[c]] += self.volume[c] * self.centroid[c];
+        }
+        let centroid = moment.iter().zip(&volume).map(|(m, v)| *m / *v).collect();
+        let mut pairs: Vec<(usize, usize, DVec3, f64)> = self
+            .faces
+            .iter()
+            .zip(&self.areas)
+            .filter_map(|(&(i, j, s), &area)| {
+                let (a, b) = (parent[i], parent[j]);
+                match a.cmp(&b) {
+                    std::cmp::Ordering::Less => Some((a, b, s, area)),
+                    std::cmp::Ordering::Greater => Some((b, a, -s, area)),
+                    std::cmp::Ordering::Equal => None,
+                }
+            })
+            .collect();
+        // Stable sort: equal pairs keep the fine face order, so the sums are deterministic.
+        pairs.sort_by_key(|p| (p.0, p.1));
+        let mut faces: Vec<(usize, usize, DVec3)> = Vec::new();
+        let mut areas: Vec<f64> = Vec::new();
+        for (a, b, s, area) in pairs {
+            match faces.last_mut() {
+                Some(last) if last.0 == a && last.1 == b => {
+                    last.2 += s;
+                    *areas.last_mut().unwrap() += area;
+                }
+                _ => {
+                    faces.push((a, b, s));
+                    areas.push(area);
+                }
+            }
+        }
+        let bfaces = self.bfaces.iter().map(|&(i, b, s)| (parent[i], b, s)).collect();
+        Graph { n: nc, volume, centroid, faces, areas, bfaces, ..Graph::default() }.finish()
+    }
+}
+
+/// A coarse level: its graph, the map from the finer level and its arrays.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Level {
+    pub graph: Graph,
+    /// Cell of this level of every cell of the finer level.
+    pub parent: Vec<usize>,
+    pub u: Vec<Cons>,
+    pub u_start: Vec<Cons>,
+    pub forcing: Vec<Cons>,
+    pub r: Vec<Cons>,
+    u0: Vec<Cons>,
+    inc: Vec<Cons>,
+    tmp: Vec<Cons>,
+    dt: Vec<f64>,
+    prim: Vec<Prim>,
+    flux: Vec<Cons>,
+}
+
+/// The coarse levels (index 0 = level 1).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Hierarchy {
+    pub levels: Vec<Level>,
+    /// Cells of the mesh.
+    pub n_fine: usize,
+}
+
+impl Hierarchy {
+    /// Builds `levels − 1` coarse levels (fewer when a level cannot be coarsened further).
+    pub fn new(setup: &Setup, levels: usize) -> Hierarchy {
+        let mut graph = Graph::of_mesh(setup);
+        let n_fine = graph.n;
+        let mut out = Vec::new();
+        for _ in 1..levels {
+            let (parent, nc) = graph.agglomerate();
+            if nc < 2 || nc == graph.n {
+                break;
+            }
+            let coarse = graph.coarsen(&parent, nc);
+            let n = coarse.n;
+            let nfaces = coarse.faces.len() + coarse.bfaces.len();
+            out.push(Level {
+                graph: coarse.clone(),
+                parent,
+                u: vec![[0.0; 5]; n],
+                u_start: vec![[0.0; 5]; n],
+                forcing: vec![[0.0; 5]; n],
+                r: vec![[0.0; 5]; n],
+                u0: vec![[0.0; 5]; n],
+                inc: vec![[0.0; 5]; n],
+                tmp: vec![[0.0; 5]; n],
+                dt: vec![0.0; n],
+                prim: vec![[0.0; 5]; n],
+                flux: vec![[0.0; 5]; nfaces],
+            });
+            graph = coarse;
+        }
+        Hierarchy { levels: out, n_fine }
+    }
+
+    /// Cell counts of the levels, the mesh first.
+    pub fn sizes(&self) -> Vec<usize> {
+        std::iter::once(self.n_fine).chain(self.levels.iter().map(|l| l.graph.n)).collect()
+    }
+}
+
+/// Volume-weighted restriction of `u` (finer volumes `vol`) into `level.u` and summation of the
+/// residual `r` into `level.forcing` (the coarse residual is subtracted later).
+pub(crate) fn restrict(level: &mut Level, vol: &[f64], u: &[Cons], r: &[Cons]) {
+    level.u.iter_mut().for_each(|x| *x = [0.0; 5]);
+    level.forcing.iter_mut().for_each(|x| *x = [0.0; 5]);
+    for c in 0..u.len() {
+        let p = level.parent[c];
+        for k in 0..5 {
+            level.u[p][k] += vol[c] * u[c][k];
+            level.forcing[p][k] += r[c][k];
+        }
+    }
+    let v = &level.graph.volume;
+    level.u.iter_mut().zip(v).for_each(|(x, v)| *x = x.map(|a| a / v));
+}
+
+/// Adds the correction of `level` to the finer state `u` by injection.
+pub(crate) fn prolong(level: &Level, u: &mut [Cons]) {
+    u.par_iter_mut().zip(&level.parent).for_each(|(x, &p)| {
+        let (a, b) = (&level.u[p], &level.u_start[p]);
+        *x = std::array::from_fn(|k| x[k] + a[k] - b[k]);
+    });
+}
+
+impl Setup {
+    fn coarse_flux(&self) -> FluxScheme {
+        match self.disc.flux {
+            FluxScheme::Jst(_) => FluxScheme::Roe(Roe::default()),
+            f => f,
+        }
+    }
+
+    /// First-order residual of `level.u` into `level.r` (plus the forcing when `forced`).
+    pub(crate) fn coarse_residual(&self, level: &mut Level, forced: bool) {
+        let gas = &self.gas;
+        let flux = self.coarse_flux();
+        let Level { graph, u, prim, flux: fl, r, forcing, .. } = level;
+        prim.par_iter_mut().zip(u.par_iter()).for_each(|(w, c)| *w = gas.prim(c));
+        let nf = graph.faces.len();
+        fl.par_iter_mut().enumerate().for_each(|(e, out)| {
+            *out = if e < nf {
+                let (i, j, s) = graph.faces[e];
+                flux.upwind(gas, &prim[i], &prim[j], s)
+            } else {
+                let (i, b, s) = graph.bfaces[e - nf];
+                let wb = boundary_state(&self.bc[self.face_patch[b]], gas, &prim[i], s.normalize(), &self.exterior[b]);
+                gas.flux(&wb, s)
+            };
+        });
+        let fl: &[Cons] = fl;
+        r.par_iter_mut().enumerate().for_each(|(c, out)| {
+            let mut acc = if forced { forcing[c] } else { [0.0; 5] };
+            for &(e, sign) in &graph.cell_faces[graph.cell_face_offsets[c]..graph.cell_face_offsets[c + 1]] {
+                for k in 0..5 {
+                    acc[k] += sign * fl[e][k];
+                }
+            }
+            *out = acc;
+        });
+    }
+
+    /// Local Δt/V of `level.u` for `cfl`.
+    fn coarse_time_steps(&self, level: &mut Level, cfl: f64) {
+        let gas = &self.gas;
+        let Level { graph, u, prim, dt, .. } = level;
+        prim.par_iter_mut().zip(u.par_iter()).for_each(|(w, c)| *w = gas.prim(c));
+        let nf = graph.faces.len();
+        dt.par_iter_mut().enumerate().for_each(|(c, out)| {
+            let mut lam = 0.0;
+            for &(e, _) in &graph.cell_faces[graph.cell_face_offsets[c]..graph.cell_face_offsets[c + 1]] {
+                let (w, s, area) = if e < nf {
+                    let (i, j, s) = graph.faces[e];
+                    let w: Prim = std::array::from_fn(|q| 0.5 * (prim[i][q] + prim[j][q]));
+                    (w, s, graph.areas[e])
+                } else {
+                    let (_, b, s) = graph.bfaces[e - nf];
+                    if self.dt_skip[b] {
+                        continue;
+                    }
+                    (prim[c], s, s.length())
+                };
+                lam += (w[1] * s.x + w[2] * s.y + w[3] * s.z).abs() + gas.sound_speed(&w) * area;
+            }
+            *out = cfl / lam;
+        });
+    }
+
+    /// One five-stage iteration on a coarse level (forced residual, full residual each stage).
+    pub(crate) fn coarse_smooth(
+        &self,
+        level: &mut Level,
+        cfl: f64,
+        smoothing: Option<&ResidualSmoothing>,
+        iteration: usize,
+    ) -> Result<(), CfdError> {
+        self.coarse_time_steps(level, cfl);
+        level.u0.clone_from(&level.u);
+        for a in JAMESON_ALPHA {
+            self.coarse_residual(level, true);
+            let Level { dt, r, inc, .. } = level;
+            inc.par_iter_mut().zip(r.par_iter()).zip(dt.par_iter()).for_each(|((x, r), dt)| *x = r.map(|v| dt * v));
+            if let Some(sm) = smoothing {
+                smooth_in_place(&level.graph.adj, sm, &mut level.inc, &mut level.tmp);
+            }
+            let Level { u, u0, inc, .. } = level;
+            u.par_iter_mut().zip(u0.par_iter()).zip(inc.par_iter()).for_each(|((x, x0), d)| {
+                *x = std::array::from_fn(|k| x0[k] - a * d[k]);
+            });
+            self.check_level(level, iteration)?;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn check_level(&self, level: &Level, iteration: usize) -> Result<(), CfdError> {
+        let gas = self.gas;
+        match (0..level.u.len()).into_par_iter().find_first(|&c| !is_physical(&gas.prim(&level.u[c]))) {
+            None => Ok(()),
+            Some(c) => {
+                let w = gas.prim(&level.u[c]);
+                Err(CfdError::NonPhysical {
+                    iteration,
+                    cell: c,
+                    centroid: level.graph.centroid[c],
+                    density: w[0],
+                    pressure: w[4],
+                })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chain_graph(n: usize) -> Graph {
+        Graph {
+            n,
+            volume: vec![1.0; n],
+            centroid: (0..n).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect(),
+            faces: (0..n - 1).map(|i| (i, i + 1, DVec3::X)).collect(),
+            areas: vec![1.0; n - 1],
+            bfaces: vec![(0, 0, -DVec3::X), (n - 1, 1, DVec3::X)],
+            ..Graph::default()
+        }
+        .finish()
+    }
+
+    #[test]
+    fn agglomeration_covers_every_cell_and_conserves_geometry() {
+        let g = chain_graph(10);
+        let (parent, nc) = g.agglomerate();
+        assert!(parent.iter().all(|&p| p < nc));
+        assert!((3..=5).contains(&nc), "{nc}");
+        let c = g.coarsen(&parent, nc);
+        assert!((c.volume.iter().sum::<f64>() - 10.0).abs() < 1e-14);
+        // Every coarse cell is closed: Σ S = 0.
+        for cell in 0..c.n {
+            let mut s = DVec3::ZERO;
+            for &(e, sign) in &c.cell_faces[c.cell_face_offsets[cell]..c.cell_face_offsets[cell + 1]] {
+                s += sign * if e < c.faces.len() { c.faces[e].2 } else { c.bfaces[e - c.faces.len()].2 };
+            }
+            assert!(s.length() < 1e-14, "{cell}: {s}");
+        }
+    }
+}
