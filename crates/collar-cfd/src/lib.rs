@@ -27,7 +27,9 @@
 //! - [`solver`]: [`EulerSolver`]: deterministic rayon-parallel residual assembly (face fluxes
 //!   into a face array, then a per-cell gather in fixed order), local time stepping, Jameson's
 //!   hybrid five-stage and classical RK4 schemes, residual history, non-physical state
-//!   detection, optional CFL reduction;
+//!   detection, optional CFL reduction; implicit residual smoothing
+//!   ([`solver::ResidualSmoothing`]) and agglomeration FAS multigrid ([`solver::Multigrid`],
+//!   V/W cycles, 2–6 levels);
 //! - [`mms`]: manufactured-solution helpers (exact face-flux integrals by Gauss quadrature).
 //!
 //! ## Data layout
@@ -52,7 +54,7 @@
 //! - J. Blazek, Computational Fluid Dynamics: Principles and Applications (Roe flux in compact
 //!   form, characteristic boundary conditions).
 //!
-//! Planned: implicit residual smoothing, agglomeration multigrid, ALE with DGCL face speeds,
+//! Planned: ALE with DGCL face speeds,
 //! VTK/CSV output, restart files, the CLI.
 #![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with the non-positive values.
