@@ -81,4 +81,20 @@ pub enum CfdError {
         /// L2 density residual per iteration.
         history: Vec<f64>,
     },
+    /// A file could not be written or read.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// A restart file that does not fit this solver or is malformed.
+    #[error("restart file {path}: {reason}")]
+    Restart {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
 }

@@ -30,7 +30,9 @@
 //!   detection, optional CFL reduction; implicit residual smoothing
 //!   ([`solver::ResidualSmoothing`]) and agglomeration FAS multigrid ([`solver::Multigrid`],
 //!   V/W cycles, 2–6 levels);
-//! - [`mms`]: manufactured-solution helpers (exact face-flux integrals by Gauss quadrature).
+//! - [`mms`]: manufactured-solution helpers (exact face-flux integrals by Gauss quadrature);
+//! - [`output`]: pressure forces and moments (C_L, C_D, C_M), surface C_p, residual-history CSV,
+//!   VTU of the cell fields, atomic restart files that continue a run bit for bit.
 //!
 //! ## Data layout
 //!
@@ -54,8 +56,7 @@
 //! - J. Blazek, Computational Fluid Dynamics: Principles and Applications (Roe flux in compact
 //!   form, characteristic boundary conditions).
 //!
-//! Planned: ALE with DGCL face speeds,
-//! VTK/CSV output, restart files, the CLI.
+//! Planned: ALE with DGCL face speeds, the CLI.
 #![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it rejects NaN along with the non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -67,6 +68,7 @@ pub mod gas;
 pub mod gradient;
 pub mod limiter;
 pub mod mms;
+pub mod output;
 pub mod solver;
 
 pub use bc::{BcKind, BcMap};
@@ -75,6 +77,7 @@ pub use flux::FluxScheme;
 pub use gas::{Cons, FreeStream, Gas, Prim};
 pub use gradient::GradientMethod;
 pub use limiter::Limiter;
+pub use output::{ForceReference, Forces, Restart};
 pub use solver::{
     Convergence, Cycle, Discretization, EulerSolver, Multigrid, Order, ResidualSmoothing, RkScheme, TimeStepping,
 };

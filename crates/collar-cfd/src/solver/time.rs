@@ -472,13 +472,30 @@ impl EulerSolver {
     /// unphysical initial state are errors before the first iteration. With multigrid one
     /// iteration is one cycle and the history holds the residual at the start of each cycle.
     pub fn solve(&mut self, ts: &TimeStepping) -> Result<Convergence, CfdError> {
+        self.solve_from(ts, Vec::new())
+    }
+
+    /// Continues the run saved in `restart` (see [`crate::output`]): its state, its history
+    /// (the tolerance stays relative to its first entry) and its iteration count, which counts
+    /// towards `max_iterations`. Continuing a run saved after k iterations with the history of
+    /// those k iterations repeats the uninterrupted run bit for bit.
+    pub fn solve_continue(
+        &mut self,
+        ts: &TimeStepping,
+        restart: &crate::output::Restart,
+    ) -> Result<Convergence, CfdError> {
+        self.set_state(restart.state.clone())?;
+        self.solve_from(ts, restart.history.clone())
+    }
+
+    fn solve_from(&mut self, ts: &TimeStepping, history: Vec<f64>) -> Result<Convergence, CfdError> {
         ts.validate()?;
         self.check_state(&self.u.clone(), 0)?;
         let start = std::time::Instant::now();
         let mut sw = std::mem::take(&mut self.sw);
         sw.resize(self.u.len());
         let mut hierarchy = ts.multigrid.map(|mg| Hierarchy::new(&self.setup, mg.levels));
-        let result = self.iterate(ts, &mut sw, hierarchy.as_mut(), start);
+        let result = self.iterate(ts, &mut sw, hierarchy.as_mut(), start, history);
         self.sw = sw;
         result
     }
@@ -489,12 +506,13 @@ impl EulerSolver {
         sw: &mut StepWork,
         mut hierarchy: Option<&mut Hierarchy>,
         start: std::time::Instant,
+        mut history: Vec<f64>,
     ) -> Result<Convergence, CfdError> {
         let mut cfl = ts.cfl;
         let mut reductions = 0;
-        let mut history = Vec::with_capacity(ts.max_iterations.min(100_000) + 1);
+        history.reserve(ts.max_iterations.min(100_000) + 1);
         let mut work = 0.0;
-        let mut it = 0;
+        let mut it = history.len();
         let mut backup = Vec::new();
         while it < ts.max_iterations {
             let outcome = match (&mut hierarchy, &ts.multigrid) {
