@@ -4,6 +4,8 @@
 //! residual smoothing, + agglomeration multigrid (V and W), + both.
 //!
 //! `cargo run --release -p collar-cfd --example bump_acceleration -- [nx ny]` (default 24 8).
+//! With `CUSTOM=1` it runs one multigrid variant from `CFL`, `IRS` (ε), `SW` (sweeps), `LV`
+//! (levels), `W=1` (W cycle) and `CF` (coarse CFL factor).
 use collar_cfd::mms::{PlanarCells, planar_mesh};
 use collar_cfd::{
     BcKind, BcMap, Cycle, Discretization, EulerSolver, FreeStream, Multigrid, ResidualSmoothing, RkScheme, TimeStepping,
@@ -41,6 +43,23 @@ fn main() {
             base(4.0).with_smoothing(ResidualSmoothing::new(0.5, 2)).with_multigrid(Multigrid::new(3, Cycle::W)),
         ),
     ];
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|s| s.parse().ok()).unwrap_or(d);
+    if std::env::var("CUSTOM").is_ok() {
+        let mut ts = base(env("CFL", 2.5));
+        if env("IRS", 0.0) > 0.0 {
+            ts = ts.with_smoothing(ResidualSmoothing::new(env("IRS", 0.0), env("SW", 2.0) as usize));
+        }
+        let cyc = if env("W", 0.0) > 0.0 { Cycle::W } else { Cycle::V };
+        let mut mg = Multigrid::new(env("LV", 3.0) as usize, cyc);
+        mg.coarse_cfl_factor = env("CF", 1.0);
+        ts = ts.with_multigrid(mg);
+        let mut s = EulerSolver::new(bump_channel(nx, ny), fs, &bcs, Discretization::default()).unwrap();
+        match s.solve(&ts) {
+            Ok(c) => println!("{} cycles {:.0} work {:.2} s", c.iterations, c.residual_evaluations, c.wall_s),
+            Err(e) => println!("{e}"),
+        }
+        return;
+    }
     let mut plain = None;
     println!("bump channel {nx} × {ny}, {} threads", rayon::current_num_threads());
     println!("| variant | iterations / cycles | residual evaluations | wall s | work ratio |");

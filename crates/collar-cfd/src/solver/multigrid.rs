@@ -2,10 +2,11 @@
 //! agglomerating neighbouring cells.
 //!
 //! **Levels.** Level 0 is the mesh. Level l + 1 is made from level l by greedy, face-based
-//! agglomeration with isotropic seeds: a seed (the next cell of an advancing front, starting at
-//! cell 0) takes every still free face neighbour; cells left without a free neighbour join
-//! their smallest neighbouring agglomerate. That coarsens a quadrilateral layer about 4:1 and
-//! a hexahedral mesh about 7:1. A coarse cell's volume and centroid are the sum and the
+//! agglomeration with isotropic seeds: a seed (the free cell with the most agglomerated
+//! neighbours, starting at cell 0) takes every still free face neighbour, then the free cells
+//! with two or more faces on the agglomerate (its corners); cells left without a free neighbour
+//! join their smallest neighbouring agglomerate. That coarsens a quadrilateral layer about 4:1
+//! (3 × 3 blocks where the front allows). A coarse cell's volume and centroid are the sum and the
 //! volume-weighted mean of its children's; a coarse face between two agglomerates carries the
 //! sum of the area vectors of the fine faces between them (so Σ_f S_f = 0 stays exact and the
 //! free stream is preserved); boundary faces are kept one by one with their boundary
@@ -231,6 +232,19 @@ impl Graph {
                 let mut members = vec![seed];
                 for j in free {
                     if parent[j] == FREE {
+                        parent[j] = id;
+                        members.push(j);
+                    }
+                }
+                // Fill the corners: free cells with two or more faces on the agglomerate (a
+                // 3 × 3 block on a structured quadrilateral layer).
+                let ring: Vec<usize> = members
+                    .iter()
+                    .flat_map(|&m| self.adj.of(m).iter().copied())
+                    .filter(|&j| parent[j] == FREE)
+                    .collect();
+                for &j in &ring {
+                    if parent[j] == FREE && self.adj.of(j).iter().filter(|&&k| parent[k] == id).count() >= 2 {
                         parent[j] = id;
                         members.push(j);
                     }
