@@ -88,7 +88,7 @@ impl Adjacency {
     }
 }
 
-/// Smooths `r` in place (`tmp` is scratch of the same length).
+/// Smooths `r` in place (`tmp` holds 2 N entries of scratch, resized on first use).
 pub(crate) fn smooth_in_place(adj: &Adjacency, p: &ResidualSmoothing, r: &mut [Cons], tmp: &mut Vec<Cons>) {
     if p.epsilon == 0.0 {
         return;
@@ -96,8 +96,10 @@ pub(crate) fn smooth_in_place(adj: &Adjacency, p: &ResidualSmoothing, r: &mut [C
     let eps = p.epsilon;
     let n = r.len();
     debug_assert_eq!(adj.n_cells(), n);
-    let rhs = r.to_vec();
-    tmp.resize(n, [0.0; 5]);
+    tmp.resize(2 * n, [0.0; 5]);
+    let (rhs, tmp) = tmp.split_at_mut(n);
+    rhs.copy_from_slice(r);
+    let rhs: &[Cons] = rhs;
     for _ in 0..p.sweeps {
         {
             let cur: &[Cons] = r;
