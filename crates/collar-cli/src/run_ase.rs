@@ -2,7 +2,7 @@
 //! designed (or given) control law, loop-at-a-time margins and the time simulations.
 
 use crate::case::{AseCase, AseLaw, AseLoop};
-use crate::output::ase::{history_svg, root_locus_svg, vg_csv, vg_svg};
+use crate::output::ase::{history_svg, phase_svg, root_locus_svg, vg_csv, vg_svg};
 use crate::output::write_atomic;
 use collar_analysis::ase::design::{PiDesignProblem, design_pi, stretched_target};
 use collar_analysis::ase::frequency::{LoopMargins, loop_margins};
@@ -291,7 +291,7 @@ fn simulation_csv(case: &AseCase, sim: &Simulation) -> String {
 }
 
 /// Write the results into `out`: summary.json, vg-open/closed(/digital).csv/.svg,
-/// root-locus.svg and `<simulation>.csv/.svg`.
+/// root-locus.svg, `<simulation>.csv/.svg` and `<simulation>-phase.svg` (phase portraits).
 pub fn write_ase(case: &AseCase, r: &AseResults, out: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(out)?;
     let io = |e: String| std::io::Error::other(e);
@@ -319,6 +319,8 @@ pub fn write_ase(case: &AseCase, r: &AseResults, out: &Path) -> std::io::Result<
         );
         let svg = history_svg(case, sim, &t).map_err(io)?;
         write_atomic(&out.join(format!("{}.svg", spec.name)), svg.as_bytes())?;
+        let svg = phase_svg(case, sim, &format!("{t}: phase portraits")).map_err(io)?;
+        write_atomic(&out.join(format!("{}-phase.svg", spec.name)), svg.as_bytes())?;
     }
     Ok(())
 }

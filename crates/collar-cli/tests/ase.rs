@@ -43,7 +43,14 @@ fn bact_ase_example_reproduces_its_expected_results() {
     assert!(out.status.success(), "{}", stderr(&out));
     eprintln!("example ran in {:?}", t0.elapsed());
     let files = ["summary.json", "vg-open.csv", "vg-open.svg", "vg-closed.csv", "vg-closed.svg", "vg-digital.csv"];
-    for f in files.iter().chain(&["root-locus.svg", "open.csv", "analog.svg", "digital.csv", "analog-saturated.svg"]) {
+    for f in files.iter().chain(&[
+        "root-locus.svg",
+        "open.csv",
+        "analog.svg",
+        "digital.csv",
+        "analog-saturated.svg",
+        "open-phase.svg",
+    ]) {
         assert!(dir.path().join(f).is_file(), "{f} missing");
     }
     let s: serde_json::Value =

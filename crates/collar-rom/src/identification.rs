@@ -32,6 +32,9 @@
 //! column is run again with 2A; for a linear model `Q_A(τ)/Q_2A(τ) = ½` at every sample; the mean and
 //! variance of this ratio over the samples where `|Q_2A|` is not small are reported (as the thesis does).
 //! The 2n runs are independent and go in parallel (rayon).
+//!
+//! [`identify_harmonic`] is the alternative by **harmonic excitation**: one sinusoid per
+//! coordinate and reduced frequency, the steady-state Fourier coefficients of force over motion.
 
 use collar_aero::GafTable;
 use collar_core::aero::{PrescribedMotion, TimeDomainAero};
@@ -262,6 +265,152 @@ pub fn identify(
     Ok(Identification { table, linearity, dtau })
 }
 
+/// Options of the harmonic identification ([`identify_harmonic`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct HarmonicOptions {
+    /// The reduced frequencies of the table (k = 0 allowed: a held displacement).
+    pub reduced_frequencies: Vec<f64>,
+    /// Amplitude per coordinate.
+    pub amplitudes: Vec<f64>,
+    /// Reduced time left for the transient before the averaging starts (the slowest lag must
+    /// have decayed by then).
+    pub settle_tau: f64,
+    /// Whole cycles averaged in the steady state (≥ 1).
+    pub cycles: usize,
+    /// Samples per cycle (≥ 16).
+    pub steps_per_cycle: usize,
+}
+
+impl HarmonicOptions {
+    /// Options with the given table, amplitudes and settling time; 2 averaged cycles, 256
+    /// samples per cycle.
+    pub fn new(reduced_frequencies: Vec<f64>, amplitudes: Vec<f64>, settle_tau: f64) -> Self {
+        Self { reduced_frequencies, amplitudes, settle_tau, cycles: 2, steps_per_cycle: 256 }
+    }
+}
+
+/// Identify `H(ik)` by **harmonic excitation**: one coordinate at a time and one reduced
+/// frequency at a time, `q_j(τ) = A sin kτ` (at k = 0 a held displacement A), run until the
+/// transient has decayed (`settle_tau`) and then over whole cycles, whose first Fourier
+/// coefficients give `H_ij(ik) = Q̂_i / q̂_j` (`f̂ = (2/T) ∫ f e^{−ikτ} dτ` over the averaged
+/// cycles — the trapezoidal rule on a periodic record is exact for its harmonics). Every run is
+/// repeated with 2A for the linearity check (ratio ½); all runs are independent and go in parallel.
+/// The cost grows with the number of frequencies, but each run sees only one frequency: the
+/// method of choice for a non-linear model probed at the amplitude of interest.
+pub fn identify_harmonic(
+    model: &dyn TimeDomainAero,
+    coordinates: Vec<String>,
+    options: &HarmonicOptions,
+) -> Result<Identification, IdentificationError> {
+    let n = model.size();
+    let o = options;
+    let bad = |s: String| Err(IdentificationError::Invalid(s));
+    if coordinates.len() != n {
+        return bad(format!("{} coordinate names for a model of size {n}", coordinates.len()));
+    }
+    if o.amplitudes.len() != n || o.amplitudes.iter().any(|a| !(a.is_finite() && *a != 0.0)) {
+        return bad(format!("one finite, non-zero amplitude per coordinate is needed ({n}), got {:?}", o.amplitudes));
+    }
+    if o.reduced_frequencies.is_empty() || o.reduced_frequencies.iter().any(|k| !(k.is_finite() && *k >= 0.0)) {
+        return bad("harmonic identification needs reduced frequencies k ≥ 0".into());
+    }
+    if !(o.settle_tau.is_finite() && o.settle_tau >= 0.0) || o.cycles == 0 || o.steps_per_cycle < 16 {
+        return bad("settle_tau must be ≥ 0, cycles ≥ 1 and steps_per_cycle ≥ 16".into());
+    }
+    let kmax = o.reduced_frequencies.iter().copied().fold(0.0, f64::max);
+    // One sample spacing for all runs: steps_per_cycle at the highest frequency.
+    let dtau_min = if kmax > 0.0 { 2.0 * PI / kmax / o.steps_per_cycle as f64 } else { o.settle_tau.max(1.0) / 256.0 };
+    let runs: Vec<(usize, usize, f64)> =
+        (0..o.reduced_frequencies.len()).flat_map(|m| (0..n).flat_map(move |j| [(m, j, 1.0), (m, j, 2.0)])).collect();
+    let results: Vec<(Vec<c64>, c64, Vec<f64>)> = runs
+        .par_iter()
+        .map(|&(m, j, f)| {
+            let k = o.reduced_frequencies[m];
+            let amp = f * o.amplitudes[j];
+            // Whole cycles: the settling part rounded up to cycles, then the averaged ones.
+            let (dtau, settle_samples, avg_samples) = if k > 0.0 {
+                let period = 2.0 * PI / k;
+                let per = ((period / dtau_min).ceil() as usize).max(o.steps_per_cycle);
+                let dtau = period / per as f64;
+                (dtau, (o.settle_tau / period).ceil() as usize * per, o.cycles * per)
+            } else {
+                let dtau = dtau_min;
+                (dtau, (o.settle_tau / dtau).ceil() as usize, 2)
+            };
+            let samples = settle_samples + avg_samples + 1;
+            let mut q = Mat::<f64>::zeros(n, samples);
+            let mut qd = Mat::<f64>::zeros(n, samples);
+            let mut qdd = Mat::<f64>::zeros(n, samples);
+            for t in 0..samples {
+                let tau = t as f64 * dtau;
+                if k > 0.0 {
+                    q[(j, t)] = amp * (k * tau).sin();
+                    qd[(j, t)] = amp * k * (k * tau).cos();
+                    qdd[(j, t)] = -amp * k * k * (k * tau).sin();
+                } else {
+                    q[(j, t)] = amp;
+                }
+            }
+            let motion = PrescribedMotion { dtau, q, q_dot: qd, q_ddot: qdd };
+            let r = model.respond(&motion)?;
+            if r.nrows() != n || r.ncols() != samples {
+                return Err(IdentificationError::Invalid(format!(
+                    "the model returned {}×{} forces for {n}×{samples}",
+                    r.nrows(),
+                    r.ncols()
+                )));
+            }
+            // Fourier coefficients over the averaged cycles (periodic trapezoid = plain sum).
+            let coef = |f: &dyn Fn(usize) -> f64| -> c64 {
+                if k == 0.0 {
+                    return c64::new(f(samples - 1), 0.0);
+                }
+                let mut acc = c64::new(0.0, 0.0);
+                for t in settle_samples..settle_samples + avg_samples {
+                    acc += c64::cis(-k * t as f64 * dtau) * f(t);
+                }
+                acc * (2.0 / avg_samples as f64)
+            };
+            let qhat = coef(&|t| motion.q[(j, t)]);
+            let qs: Vec<c64> = (0..n).map(|i| coef(&|t| r[(i, t)])).collect();
+            // The steady part of the record, for the linearity check.
+            let steady: Vec<f64> =
+                (0..n).flat_map(|i| (settle_samples..samples).map(move |t| (i, t))).map(|(i, t)| r[(i, t)]).collect();
+            Ok((qs, qhat, steady))
+        })
+        .collect::<Result<_, IdentificationError>>()?;
+    let nk = o.reduced_frequencies.len();
+    let mut matrices = vec![Mat::<c64>::zeros(n, n); nk];
+    let mut linearity = Vec::with_capacity(n);
+    for j in 0..n {
+        let mut ratios = Vec::new();
+        for (m, matrix) in matrices.iter_mut().enumerate() {
+            let idx = 2 * (m * n + j);
+            let (qs, qhat, ra) = &results[idx];
+            let (_, _, r2) = &results[idx + 1];
+            for i in 0..n {
+                matrix[(i, j)] = qs[i] / *qhat;
+            }
+            let peak = r2.iter().map(|b| b.abs()).fold(0.0, f64::max);
+            ratios.extend(ra.iter().zip(r2).filter(|(_, b)| b.abs() > 1e-3 * peak && peak > 0.0).map(|(a, b)| a / b));
+        }
+        let count = ratios.len().max(1) as f64;
+        let mean = ratios.iter().sum::<f64>() / count;
+        let variance = ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / count;
+        linearity.push(LinearityCheck { mean, variance });
+    }
+    let table = GafTable {
+        description: format!("identified from harmonic responses of {}", model.name()),
+        mach: 0.0,
+        reference_length: model.reference_length(),
+        coordinates,
+        reduced_frequencies: o.reduced_frequencies.clone(),
+        matrices,
+    };
+    Ok(Identification { table, linearity, dtau: dtau_min })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,6 +489,33 @@ mod tests {
         for l in &id.linearity {
             assert!((l.mean - 0.5).abs() < 1e-12 && l.variance < 1e-20, "{l:?}");
         }
+    }
+
+    /// Harmonic excitation recovers the same exact H(k) of the Jones section (1e-3), and the
+    /// linearity check reports ½.
+    #[test]
+    fn harmonic_identification_recovers_the_jones_section() {
+        let (t, gaf) = jones_section();
+        let model = StateSpaceAero::from_rational(&gaf, t.semichord).unwrap();
+        let ks = vec![0.0, 0.05, 0.2, 0.5, 1.0, 1.5];
+        let opts = HarmonicOptions::new(ks.clone(), vec![0.01, 0.01], 250.0);
+        let id = identify_harmonic(&model, vec!["h".into(), "alpha".into()], &opts).unwrap();
+        let mut worst = 0.0_f64;
+        for (m, &k) in ks.iter().enumerate() {
+            let exact = gaf.eval(c64::new(0.0, k));
+            let scale = collar_core::linalg::max_abs_c(&exact);
+            worst = worst.max(collar_core::linalg::max_abs_c(&(&id.table.matrices[m] - &exact)) / scale);
+        }
+        eprintln!("harmonic: worst relative error {worst:.3e}");
+        assert!(worst < 1e-3, "{worst}");
+        for l in &id.linearity {
+            assert!((l.mean - 0.5).abs() < 1e-12 && l.variance < 1e-20, "{l:?}");
+        }
+        let e = identify_harmonic(&model, vec!["h".into()], &opts).unwrap_err();
+        assert!(e.to_string().contains("coordinate names"), "{e}");
+        let mut bad = opts.clone();
+        bad.reduced_frequencies = vec![-0.1];
+        assert!(identify_harmonic(&model, vec!["h".into(), "alpha".into()], &bad).is_err());
     }
 
     /// A model whose force grows without bound is rejected.

@@ -10,7 +10,7 @@
 //! - [`state_space`]: the state-space aerodynamic model x' = A x + B [q; q'; q''] of a rational GAF,
 //!   stepped exactly in time (a [`collar_core::aero::TimeDomainAero`]) and evaluated exactly in frequency.
 //! - [`identification`]: H(k) of any time-domain aerodynamic model from blended-step responses by FFT
-//!   (deficiency formulation), with the amplitude rule and the linearity check.
+//!   (deficiency formulation) or from harmonic responses, with the amplitude rule and the linearity check.
 #![warn(missing_docs)]
 
 pub mod identification;

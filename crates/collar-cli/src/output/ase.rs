@@ -1,5 +1,5 @@
 //! Aeroservoelastic outputs: the V–g table and plot of the structural branches of a loop, the
-//! root locus, and the time history of a simulation.
+//! root locus, and the time history and phase portraits of a simulation.
 
 use crate::case::AseCase;
 use collar_analysis::ase::simulate::Simulation;
@@ -221,6 +221,38 @@ pub fn history_svg(case: &AseCase, sim: &Simulation, title: &str) -> Result<Stri
             }
         }
         cd.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(e)?;
+        root.present().map_err(e)?;
+    }
+    Ok(buf)
+}
+
+/// Phase portraits of a simulation: q̇_k against q_k, one panel per generalized coordinate.
+pub fn phase_svg(case: &AseCase, sim: &Simulation, title: &str) -> Result<String, String> {
+    let names = case.model.structure().names().to_vec();
+    let n = names.len();
+    let mut buf = String::new();
+    {
+        let root: Area = SVGBackend::with_string(&mut buf, (500 * n.max(1) as u32, 520)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(title, ("sans-serif", 20)).map_err(e)?;
+        let panels = root.split_evenly((1, n.max(1)));
+        for (k, panel) in panels.iter().enumerate().take(n) {
+            let pts: Vec<(f64, f64)> = sim.q.iter().zip(&sim.q_dot).map(|(q, v)| (q[k], v[k])).collect();
+            let (xa, xb) = bounds(&[pts.iter().map(|p| (p.0, p.0)).collect()]);
+            let (ya, yb) = bounds(&[pts.iter().map(|p| (p.1, p.1)).collect()]);
+            let mut c = ChartBuilder::on(panel)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .caption(names[k].clone(), ("sans-serif", 16))
+                .build_cartesian_2d(xa..xb, ya..yb)
+                .map_err(e)?;
+            c.configure_mesh().x_desc(format!("{} (m or rad)", names[k])).y_desc("rate (per s)").draw().map_err(e)?;
+            c.draw_series(LineSeries::new(pts.clone(), Palette99::pick(k).to_rgba().stroke_width(1))).map_err(e)?;
+            if let Some(p) = pts.first() {
+                c.draw_series(std::iter::once(Circle::new(*p, 4, GREEN.filled()))).map_err(e)?;
+            }
+        }
         root.present().map_err(e)?;
     }
     Ok(buf)
