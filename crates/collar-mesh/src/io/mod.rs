@@ -4,7 +4,7 @@
 //! |---|---|---|
 //! | Gmsh MSH 2.2 / 4.1, ASCII and binary (`.msh`) | [`read_gmsh`] | |
 //! | SU2 native (`.su2`) | [`read_su2`] | [`write_su2`] |
-//! | OpenFOAM polyMesh, ASCII (a `polyMesh` folder) | [`read_openfoam`] | [`write_openfoam`] |
+//! | OpenFOAM polyMesh, ASCII (a `polyMesh` folder) | [`read_openfoam`], [`parse_openfoam`] | [`write_openfoam`] |
 //! | VTK XML unstructured grid (`.vtu`, raw binary appended data) | | [`write_vtu`], [`write_boundary_vtu`] |
 //!
 //! Readers validate counts, indices and orientation, report problems with the file and the line
@@ -19,7 +19,7 @@ pub mod su2;
 pub mod vtu;
 
 pub use gmsh::{parse_gmsh, read_gmsh};
-pub use openfoam::{read_openfoam, write_openfoam};
+pub use openfoam::{PolyMeshFiles, parse_openfoam, read_openfoam, write_openfoam};
 pub use su2::{parse_su2, read_su2, write_su2};
 pub use vtu::{Field, FieldValues, write_boundary_vtu, write_vtu};
 

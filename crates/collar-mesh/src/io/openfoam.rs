@@ -309,9 +309,8 @@ fn read_file(dir: &Path, name: &str) -> Result<(PathBuf, Vec<u8>), MeshIoError> 
 }
 
 /// A labelList file of at most `limit` entries.
-fn label_list(dir: &Path, name: &str, limit: usize) -> Result<Vec<usize>, MeshIoError> {
-    let (path, data) = read_file(dir, name)?;
-    let mut lx = Lexer::new(&data, &path);
+fn label_list(path: &Path, data: &[u8], limit: usize) -> Result<Vec<usize>, MeshIoError> {
+    let mut lx = Lexer::new(data, path);
     header(&mut lx)?;
     list(&mut lx, "labels", 2, limit, |lx| lx.label("a label"))
 }
@@ -324,8 +323,37 @@ fn face_item(lx: &mut Lexer) -> Result<Vec<usize>, MeshIoError> {
 pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
     let nested = dir.join("constant/polyMesh");
     let dir = if nested.is_dir() { nested } else { dir.to_path_buf() };
-    let (path, data) = read_file(&dir, "points")?;
-    let mut lx = Lexer::new(&data, &path);
+    let (_, points) = read_file(&dir, "points")?;
+    let (_, faces) = read_file(&dir, "faces")?;
+    let (_, owner) = read_file(&dir, "owner")?;
+    let (_, neighbour) = read_file(&dir, "neighbour")?;
+    let (_, boundary) = read_file(&dir, "boundary")?;
+    parse_openfoam(
+        &PolyMeshFiles { points: &points, faces: &faces, owner: &owner, neighbour: &neighbour, boundary: &boundary },
+        &dir,
+    )
+}
+
+/// The contents of the five files of a polyMesh folder, for [`parse_openfoam`].
+#[derive(Debug, Clone, Copy)]
+pub struct PolyMeshFiles<'a> {
+    /// `points` (vectorField).
+    pub points: &'a [u8],
+    /// `faces` (faceList or faceCompactList).
+    pub faces: &'a [u8],
+    /// `owner` (labelList).
+    pub owner: &'a [u8],
+    /// `neighbour` (labelList).
+    pub neighbour: &'a [u8],
+    /// `boundary` (polyBoundaryMesh).
+    pub boundary: &'a [u8],
+}
+
+/// Parses a polyMesh from the in-memory contents of its files; `dir` names the folder in errors
+/// (each file as `dir/points`, `dir/faces`, …).
+pub fn parse_openfoam(files: &PolyMeshFiles, dir: &Path) -> Result<Mesh, MeshIoError> {
+    let path = dir.join("points");
+    let mut lx = Lexer::new(files.points, &path);
     header(&mut lx)?;
     let limit = lx.remaining();
     let points = list(&mut lx, "points", 7, limit, |lx| {
@@ -334,8 +362,8 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
         lx.punct(b')')?;
         Ok(x)
     })?;
-    let (path, data) = read_file(&dir, "faces")?;
-    let mut lx = Lexer::new(&data, &path);
+    let path = dir.join("faces");
+    let mut lx = Lexer::new(files.faces, &path);
     let (_, class) = header(&mut lx)?;
     let faces = if class == "faceCompactList" {
         let offsets = list(&mut lx, "face offsets", 2, 0, |lx| lx.label("a face offset"))?;
@@ -354,10 +382,10 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
     } else {
         list(&mut lx, "faces", 4, 0, face_item)?
     };
-    let owner = label_list(&dir, "owner", faces.len())?;
-    let neighbour = label_list(&dir, "neighbour", faces.len())?;
-    let (path, data) = read_file(&dir, "boundary")?;
-    let mut lx = Lexer::new(&data, &path);
+    let owner = label_list(&dir.join("owner"), files.owner, faces.len())?;
+    let neighbour = label_list(&dir.join("neighbour"), files.neighbour, faces.len())?;
+    let path = dir.join("boundary");
+    let mut lx = Lexer::new(files.boundary, &path);
     header(&mut lx)?;
     let patches = list(&mut lx, "patches", 8, 0, |lx| {
         let (name, line) = match lx.need("a patch name")? {
@@ -386,7 +414,7 @@ pub fn read_openfoam(dir: &Path) -> Result<Mesh, MeshIoError> {
             _ => Err(lx.err(line, format!("patch `{name}` lacks nFaces or startFace"))),
         }
     })?;
-    Mesh::from_faces(points, faces, owner, neighbour, patches).map_err(|e| MeshIoError::mesh(&dir, e))
+    Mesh::from_faces(points, faces, owner, neighbour, patches).map_err(|e| MeshIoError::mesh(dir, e))
 }
 
 fn foam_header(class: &str, object: &str, note: Option<&str>) -> String {
