@@ -4,7 +4,10 @@
 use collar_mesh::generate::{BoxCells, box_mesh};
 use collar_mesh::geometry::{cell_geometry, face_geometry};
 use collar_mesh::io::vtu::{boundary_vtu_bytes, vtu_bytes};
-use collar_mesh::io::{Field, parse_su2, read_gmsh, read_mesh, read_openfoam, write_openfoam, write_su2, write_vtu};
+use collar_mesh::io::{
+    Field, PolyMeshFiles, parse_openfoam, parse_su2, read_gmsh, read_mesh, read_openfoam, write_openfoam, write_su2,
+    write_vtu,
+};
 use collar_mesh::{CellShape, Location, Mesh, MeshIoError};
 use glam::DVec3;
 use std::collections::HashMap;
@@ -194,6 +197,20 @@ fn edit(path: &Path, from: &str, to: &str) {
     let s = std::fs::read_to_string(path).unwrap();
     assert!(s.contains(from), "{from}");
     std::fs::write(path, s.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn openfoam_parses_in_memory_files_like_the_folder_reader() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = foam_dir(tmp.path());
+    let read = |f: &str| std::fs::read(d.join(f)).unwrap();
+    let (points, faces, owner, neighbour, boundary) =
+        (read("points"), read("faces"), read("owner"), read("neighbour"), read("boundary"));
+    let files =
+        PolyMeshFiles { points: &points, faces: &faces, owner: &owner, neighbour: &neighbour, boundary: &boundary };
+    assert_eq!(parse_openfoam(&files, Path::new("mem")).unwrap(), read_openfoam(&d).unwrap());
+    let e = parse_openfoam(&PolyMeshFiles { owner: b"3 (0 1", ..files }, Path::new("mem")).unwrap_err().to_string();
+    assert!(e.contains("owner:line 1"), "{e}");
 }
 
 #[test]
