@@ -159,6 +159,22 @@ fn blended_step(
     PrescribedMotion { dtau, q, q_dot: qd, q_ddot: qdd }
 }
 
+/// One name and one finite, non-zero amplitude per coordinate.
+fn check_names_and_amplitudes(n: usize, coordinates: &[String], amplitudes: &[f64]) -> Result<(), IdentificationError> {
+    if coordinates.len() != n {
+        return Err(IdentificationError::Invalid(format!(
+            "{} coordinate names for a model of size {n}",
+            coordinates.len()
+        )));
+    }
+    if amplitudes.len() != n || amplitudes.iter().any(|a| !(a.is_finite() && *a != 0.0)) {
+        return Err(IdentificationError::Invalid(format!(
+            "one finite, non-zero amplitude per coordinate is needed ({n}), got {amplitudes:?}"
+        )));
+    }
+    Ok(())
+}
+
 /// Identify `H(ik)` of a time-domain model (see the module documentation).
 pub fn identify(
     model: &dyn TimeDomainAero,
@@ -168,12 +184,7 @@ pub fn identify(
     let n = model.size();
     let o = options;
     let bad = |s: String| Err(IdentificationError::Invalid(s));
-    if coordinates.len() != n {
-        return bad(format!("{} coordinate names for a model of size {n}", coordinates.len()));
-    }
-    if o.amplitudes.len() != n || o.amplitudes.iter().any(|a| !(a.is_finite() && *a != 0.0)) {
-        return bad(format!("one finite, non-zero amplitude per coordinate is needed ({n}), got {:?}", o.amplitudes));
-    }
+    check_names_and_amplitudes(n, &coordinates, &o.amplitudes)?;
     if !(o.k_max.is_finite() && o.k_max > 0.0) || o.intervals == 0 || o.steps_per_blend < 4 {
         return bad("k_max must be > 0, intervals ≥ 1 and steps_per_blend ≥ 4".into());
     }
@@ -306,12 +317,7 @@ pub fn identify_harmonic(
     let n = model.size();
     let o = options;
     let bad = |s: String| Err(IdentificationError::Invalid(s));
-    if coordinates.len() != n {
-        return bad(format!("{} coordinate names for a model of size {n}", coordinates.len()));
-    }
-    if o.amplitudes.len() != n || o.amplitudes.iter().any(|a| !(a.is_finite() && *a != 0.0)) {
-        return bad(format!("one finite, non-zero amplitude per coordinate is needed ({n}), got {:?}", o.amplitudes));
-    }
+    check_names_and_amplitudes(n, &coordinates, &o.amplitudes)?;
     if o.reduced_frequencies.is_empty() || o.reduced_frequencies.iter().any(|k| !(k.is_finite() && *k >= 0.0)) {
         return bad("harmonic identification needs reduced frequencies k ≥ 0".into());
     }
