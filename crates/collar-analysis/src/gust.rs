@@ -177,6 +177,46 @@ impl SplitMix64 {
     }
 }
 
+/// q∞, L_a/V, (M − q∞ r² A₂)⁻¹, C − q∞ r A₁ and K − q∞ A₀ at a flight condition.
+struct Effective {
+    q: f64,
+    r: f64,
+    m_inv: Mat<f64>,
+    c_eff: Mat<f64>,
+    k_eff: Mat<f64>,
+}
+
+/// The flight condition and lag roots checked, and the aerodynamically modified structural
+/// matrices of both gust-system constructors.
+fn effective(
+    structure: &GeneralizedModel,
+    aero: &RationalGaf,
+    more_lags: &[(f64, Mat<f64>)],
+    reference_length: f64,
+    speed: f64,
+    density: f64,
+) -> Result<Effective, GustError> {
+    if !(speed > 0.0 && density > 0.0 && reference_length > 0.0) {
+        return Err(GustError::Invalid(format!(
+            "need speed > 0 (got {speed}), density > 0 (got {density}), L > 0 (got {reference_length})"
+        )));
+    }
+    if let Some((beta, _)) = aero.lags.iter().chain(more_lags).find(|(b, _)| b.is_nan() || *b <= 0.0) {
+        return Err(GustError::Invalid(format!("lag root {beta} must be > 0 (a stable lag −β < 0)")));
+    }
+    let n = structure.size();
+    let q = 0.5 * density * speed * speed;
+    let r = reference_length / speed;
+    let m_eff = structure.mass() - &aero.a2 * (q * r * r);
+    let c_eff = structure.damping() - &aero.a1 * (q * r);
+    let k_eff = structure.stiffness() - &aero.a0 * q;
+    let m_inv = m_eff.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
+    if m_inv.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(GustError::System("the effective mass M − q∞ A₂ (L/V)² is singular".into()));
+    }
+    Ok(Effective { q, r, m_inv, c_eff, k_eff })
+}
+
 /// A continuous LTI system driven by the gust velocity: `ẋ = A x + B w_g`, `y = C x + D w_g`.
 #[derive(Debug, Clone)]
 pub struct GustSystem {
@@ -235,23 +275,8 @@ impl GustSystem {
                 gust.ncols()
             )));
         }
-        if !(speed > 0.0 && density > 0.0 && reference_length > 0.0) {
-            return Err(GustError::Invalid(format!(
-                "need speed > 0 (got {speed}), density > 0 (got {density}), L > 0 (got {reference_length})"
-            )));
-        }
-        if let Some((beta, _)) = aero.lags.iter().find(|(b, _)| b.is_nan() || *b <= 0.0) {
-            return Err(GustError::Invalid(format!("lag root {beta} must be > 0 (a stable lag −β < 0)")));
-        }
-        let q = 0.5 * density * speed * speed;
-        let r = reference_length / speed;
-        let m_eff = structure.mass() - &aero.a2 * (q * r * r);
-        let c_eff = structure.damping() - &aero.a1 * (q * r);
-        let k_eff = structure.stiffness() - &aero.a0 * q;
-        let m_inv = m_eff.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
-        if m_inv.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-            return Err(GustError::System("the effective mass M − q∞ A₂ (L/V)² is singular".into()));
-        }
+        let Effective { q, r, m_inv, c_eff, k_eff } =
+            effective(structure, aero, &[], reference_length, speed, density)?;
         let lags = aero.lags.len();
         let ns = 2 * n + lags * n;
         let mut a = Mat::<f64>::zeros(ns, ns);
@@ -503,23 +528,8 @@ impl GustSystem {
                 "the outputs must be {p}×{n} (gust terms {p}×1) with the lag roots of the aerodynamic model and gust column"
             )));
         }
-        if !(speed > 0.0 && density > 0.0 && reference_length > 0.0) {
-            return Err(GustError::Invalid(format!(
-                "need speed > 0 (got {speed}), density > 0 (got {density}), L > 0 (got {reference_length})"
-            )));
-        }
-        if let Some((beta, _)) = aero.lags.iter().chain(&gust.lags).find(|(b, _)| b.is_nan() || *b <= 0.0) {
-            return Err(GustError::Invalid(format!("lag root {beta} must be > 0 (a stable lag −β < 0)")));
-        }
-        let q = 0.5 * density * speed * speed;
-        let r = reference_length / speed;
-        let m_eff = structure.mass() - &aero.a2 * (q * r * r);
-        let c_eff = structure.damping() - &aero.a1 * (q * r);
-        let k_eff = structure.stiffness() - &aero.a0 * q;
-        let m_inv = m_eff.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
-        if m_inv.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-            return Err(GustError::System("the effective mass M − q∞ A₂ (L/V)² is singular".into()));
-        }
+        let Effective { q, r, m_inv, c_eff, k_eff } =
+            effective(structure, aero, &gust.lags, reference_length, speed, density)?;
         let (ml, gl) = (aero.lags.len(), gust.lags.len());
         let ns = 2 * n + ml * n + gl;
         let goff = 2 * n + ml * n;

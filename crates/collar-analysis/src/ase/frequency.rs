@@ -10,17 +10,23 @@
 //! sampled-data one, `K(z) G_d(z)` at z = e^{iωT} with `G_d` the ZOH discretization with the
 //! computational delay, for ω below the Nyquist frequency π/T.
 
-use super::{AseError, AseModel, Controller, Plant, zoh};
+use super::{AseError, AseModel, Controller, Lti, Plant, zoh};
 use collar_core::c64;
 use collar_core::flight::FlightPoint;
 use collar_core::linalg::CMat;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 
-/// `C (sI − A)⁻¹ B + D` of a plant at a complex s.
+impl Plant {
+    /// The plant as an LTI block from the commands to the sensors.
+    pub fn lti(&self) -> Lti {
+        Lti { a: self.a.clone(), b: self.b.clone(), c: self.c.clone(), d: self.d.clone() }
+    }
+}
+
+/// `C (sI − A)⁻¹ B + D` of a plant at a complex s (for many points, use [`Plant::lti`] once).
 pub fn plant_response(plant: &Plant, s: c64) -> CMat {
-    let lti = super::Lti { a: plant.a.clone(), b: plant.b.clone(), c: plant.c.clone(), d: plant.d.clone() };
-    lti.response(s)
+    plant.lti().response(s)
 }
 
 /// A gain or phase margin.
@@ -82,11 +88,12 @@ pub fn loop_margins(
             phase_margins: Vec::new(),
         })
         .collect();
+    let plant_lti = plant.lti();
     for &w in omegas {
         let t = match &discrete {
             None => {
                 let s = c64::new(0.0, w);
-                &law.response(s) * &plant_response(&plant, s)
+                &law.response(s) * &plant_lti.response(s)
             }
             Some((period, delay, phi, g1, g0)) => {
                 if w * period >= std::f64::consts::PI {

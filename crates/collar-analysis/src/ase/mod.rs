@@ -677,11 +677,12 @@ pub fn closed_loop_digital(plant: &Plant, law: &Lti, period: f64, delay: f64) ->
     let dim = np + nc + ncs;
     let mut z = Mat::<f64>::zeros(dim, dim);
     // c_k rows as a function of Z.
+    let (dc, dd) = (&law.d * &plant.c, &law.d * &plant.d);
     let ck = Mat::from_fn(nc, dim, |i, j| {
         if j < np {
-            (&law.d * &plant.c)[(i, j)]
+            dc[(i, j)]
         } else if j < np + nc {
-            (&law.d * &plant.d)[(i, j - np)]
+            dd[(i, j - np)]
         } else {
             law.c[(i, j - np - nc)]
         }

@@ -101,6 +101,8 @@ struct System<'a> {
     model: &'a AseModel,
     plant: Plant,
     law: Option<(&'a Lti, bool)>, // (law, analog)
+    /// An analog law with a non-zero feedthrough D_c (decided once, not per evaluation).
+    law_feedthrough: bool,
     n_plant: usize,
     ac: Vec<Option<(f64, f64)>>, // second-order (ω, ζ) where limits apply
     m: RMat,
@@ -182,8 +184,7 @@ impl System<'_> {
         let nu = n + nc;
         let nx = 2 * n + lay.lags * nu;
         // The command: held (digital), C_c x_c (+ D_c y, computed after y when D_c ≠ 0).
-        let law_d_nonzero =
-            self.law.is_some_and(|(l, analog)| analog && super::lti::all_finite(&l.d) && max_abs(&l.d) > 0.0);
+        let law_d_nonzero = self.law_feedthrough;
         let mut c = vec![0.0; nc];
         match self.law {
             Some((l, true)) => {
@@ -363,6 +364,7 @@ pub fn simulate(
         model,
         plant,
         law,
+        law_feedthrough: law.is_some_and(|(l, analog)| analog && max_abs(&l.d) > 0.0),
         n_plant,
         ac,
         m: model.structure.mass().clone(),
